@@ -1,0 +1,110 @@
+"""Biot-Savart law for straight vortex segments with a regularised core.
+
+Core model: Vatistas n = 2 (Bagai & Leishman 1993), applied as a factor on the singular
+velocity that depends on the distance rho of the point from the filament line,
+
+    F(rho) = rho^2 / sqrt(r_c^4 + rho^4),
+
+so that F -> 1 - r_c^4 / (2 rho^4) far from the core and the velocity vanishes linearly on
+the filament. With r1 = p - a, r2 = p - b, r0 = b - a, c = r1 x r2 (|c| = rho |r0|) the
+singular segment velocity (Katz & Plotkin 2001, eq. 10.115)
+
+    v = G/(4 pi) c/|c|^2 r0.(r1/|r1| - r2/|r2|)
+
+times F becomes, with r0.(r1/|r1| - r2/|r2|) = (|r1|+|r2|)(|r1||r2| - r1.r2)/(|r1||r2|),
+
+    v = G/(4 pi) c (|r1|+|r2|)(|r1||r2| - r1.r2) / (|r1||r2| sqrt(r_c^4 |r0|^4 + |c|^4)),
+
+which has no singular point for r_c > 0: on the filament c = 0, at an end point the first
+bracket vanishes as fast as the product |r1||r2|, and a zero-length segment induces nothing. Three square roots and one division per
+evaluation.
+
+Symmetry plane y = 0: the image of a segment (a, b, G) is (Ma, Mb, -G) with M = diag(1,-1,1);
+its velocity at p equals M v(Mp) of the segment itself, so the image costs a second point,
+not a second segment load.
+"""
+import taichi as ti
+
+FOUR_PI_INV = 1.0 / (4.0 * 3.141592653589793)
+
+
+@ti.func
+def segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4):
+    """Velocity (vx, vy, vz) at p induced by the segment a -> b of circulation g.
+
+    Units: lengths in m, g in m^2/s, rc4 = r_c^4 in m^4; result in m/s, without the 1/(4 pi)
+    factor (callers apply it once per sum).
+    """
+    r1x = px - ax
+    r1y = py - ay
+    r1z = pz - az
+    r2x = px - bx
+    r2y = py - by
+    r2z = pz - bz
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    c2 = cx * cx + cy * cy + cz * cz
+    l0x = bx - ax
+    l0y = by - ay
+    l0z = bz - az
+    l2 = l0x * l0x + l0y * l0y + l0z * l0z
+    n1 = ti.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+    n2 = ti.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+    d = r1x * r2x + r1y * r2y + r1z * r2z
+    n12 = n1 * n2
+    # 1e-200 only keeps k finite where the exact value of k * c is 0 (an end point, a
+    # zero-length segment, a point on the filament's line): there c is exactly 0.
+    k = g * (n1 + n2) * (n12 - d) / (n12 * ti.sqrt(rc4 * l2 * l2 + c2 * c2) + 1e-200)
+    return k * cx, k * cy, k * cz
+
+
+@ti.kernel
+def velocity_at_points(
+    pts: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    n_pts: ti.i32,
+    seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    n_seg: ti.i32,
+    rc4: ti.f64,
+    symmetric: ti.i32,
+    out: ti.types.ndarray(dtype=ti.f64, ndim=2),
+):
+    """out[:, i] = velocity at pts[:, i] induced by segments 0..n_seg-1 (and their images).
+
+    pts: (3, >= n_pts) points in the aero frame, m. seg_a, seg_b: (3, >= n_seg) segment ends;
+    seg_g: (>= n_seg,) circulation, m^2/s. out: (3, >= n_pts), m/s, overwritten.
+    symmetric != 0 adds the image system in the plane y = 0.
+    """
+    for i in range(n_pts):
+        px = pts[0, i]
+        py = pts[1, i]
+        pz = pts[2, i]
+        sx = 0.0
+        sy = 0.0
+        sz = 0.0
+        if symmetric != 0:
+            for j in range(n_seg):
+                ax = seg_a[0, j]
+                ay = seg_a[1, j]
+                az = seg_a[2, j]
+                bx = seg_b[0, j]
+                by = seg_b[1, j]
+                bz = seg_b[2, j]
+                g = seg_g[j]
+                vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4)
+                wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, g, rc4)
+                sx += vx + wx
+                sy += vy - wy
+                sz += vz + wz
+        else:
+            for j in range(n_seg):
+                vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, j], seg_a[1, j], seg_a[2, j],
+                                              seg_b[0, j], seg_b[1, j], seg_b[2, j], seg_g[j], rc4)
+                sx += vx
+                sy += vy
+                sz += vz
+        out[0, i] = sx * FOUR_PI_INV
+        out[1, i] = sy * FOUR_PI_INV
+        out[2, i] = sz * FOUR_PI_INV

@@ -1,0 +1,62 @@
+"""Panel geometry: vertex grid of a wing -> vortex rings, collocation points, normals, areas.
+
+A wing surface is a structured grid of panel vertices X[:, i, j], i = 0..nc chordwise (leading
+edge to trailing edge), j = 0..ns spanwise, in the aero frame (m); Xd holds their velocities
+(m/s). The grid may move and deform every step. Following Katz & Plotkin (2001, sec. 12.3):
+
+- ring vertex row i (< nc) lies on the quarter-chord line of panel row i; row nc is the
+  trailing edge, where the wake leaves the wing (the nascent wake row starts there);
+- the collocation point of panel (i, j) is at three-quarter chord, at the spanwise fraction
+  s[j] of its strip (0.5 for a midpoint, or the cosine-angle midpoint of a cosine mesh);
+- the unit normal is the normalised cross product of the panel diagonals,
+  n = (X[i+1,j+1] - X[i,j]) x (X[i,j+1] - X[i+1,j]), which points to +z for a grid with i along
+  +x and j along +y; the area is half the norm of that cross product.
+
+Ring (i, j) is traversed X[i,j] -> X[i,j+1] -> X[i+1,j+1] -> X[i+1,j] (leading segment along
++j): a positive circulation is clockwise about n and lifts towards +n.
+"""
+import taichi as ti
+
+
+@ti.kernel
+def panel_geometry(
+    X: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    Xd: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    s_frac: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    ring_d: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    colloc: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    colloc_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    normal: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    area: ti.types.ndarray(dtype=ti.f64, ndim=1),
+):
+    """Fill ring vertices/velocities (3, nc+1, ns+1) and per-panel collocation point and its
+    velocity, unit normal (3, nc*ns, panel p = i*ns + j) and area (nc*ns,) from X, Xd."""
+    nc = X.shape[1] - 1
+    ns = X.shape[2] - 1
+    for i, j in ti.ndrange(nc + 1, ns + 1):
+        i0 = ti.min(i, nc - 1)
+        # quarter point of panel row i0; row nc is the trailing edge itself
+        w = 0.25 if i < nc else 1.0
+        for k in ti.static(range(3)):
+            ring[k, i, j] = X[k, i0, j] + w * (X[k, i0 + 1, j] - X[k, i0, j])
+            ring_d[k, i, j] = Xd[k, i0, j] + w * (Xd[k, i0 + 1, j] - Xd[k, i0, j])
+    for i, j in ti.ndrange(nc, ns):
+        p = i * ns + j
+        s = s_frac[j]
+        for k in ti.static(range(3)):
+            left = 0.25 * X[k, i, j] + 0.75 * X[k, i + 1, j]
+            right = 0.25 * X[k, i, j + 1] + 0.75 * X[k, i + 1, j + 1]
+            colloc[k, p] = (1.0 - s) * left + s * right
+            left_d = 0.25 * Xd[k, i, j] + 0.75 * Xd[k, i + 1, j]
+            right_d = 0.25 * Xd[k, i, j + 1] + 0.75 * Xd[k, i + 1, j + 1]
+            colloc_d[k, p] = (1.0 - s) * left_d + s * right_d
+        d1 = ti.Vector([X[0, i + 1, j + 1] - X[0, i, j], X[1, i + 1, j + 1] - X[1, i, j],
+                        X[2, i + 1, j + 1] - X[2, i, j]])
+        d2 = ti.Vector([X[0, i, j + 1] - X[0, i + 1, j], X[1, i, j + 1] - X[1, i + 1, j],
+                        X[2, i, j + 1] - X[2, i + 1, j]])
+        c = d1.cross(d2)
+        nrm = c.norm()
+        area[p] = 0.5 * nrm
+        for k in ti.static(range(3)):
+            normal[k, p] = c[k] / nrm

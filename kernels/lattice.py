@@ -1,0 +1,89 @@
+"""Vortex lattices as flat lists of straight segments.
+
+The wing, its nascent wake row and the frozen wake form one structured lattice of ring rows:
+
+    row r = 0 .. nc-1       wing rings            strength gamma[r*ns + j]
+    row r = nc              nascent wake row      strength gamma[(nc-1)*ns + j] (Kutta condition)
+    row r = nc+1+k          frozen wake row k     strength wake_gamma[k, j] (k = 0 newest)
+
+bounded by vertex lines L = 0 .. nc (the wing's ring lines, ring[:, L, :]) and L = nc+1+k (the
+wake lines, wake_lines[:, k, :]; wake line 0 is the last shed line, where the nascent row ends).
+A sub-lattice of rows [r0, r1) is emitted segment by segment, each interior segment once with
+the difference of its two rings' strengths (Katz & Plotkin 2001, sec. 12.3):
+
+- spanwise segment on line L, strip j, from V(L, j) to V(L, j+1): G(L, j) - G(L-1, j);
+- chordwise segment on strip edge j, row r, from V(r, j) to V(r+1, j): G(r, j-1) - G(r, j);
+
+with G = 0 outside the sub-lattice. Segments [0, (r1-r0+1)*ns) are spanwise, in line-major
+order, and the (r1-r0)*(ns+1) chordwise ones follow.
+"""
+import taichi as ti
+
+
+@ti.func
+def _row_gamma(r, j, r0, r1, nc, ns, gamma: ti.template(), wake_gamma: ti.template()):
+    g = 0.0
+    if r >= r0 and r < r1 and j >= 0 and j < ns:
+        if r < nc:
+            g = gamma[r * ns + j]
+        elif r == nc:
+            g = gamma[(nc - 1) * ns + j]
+        else:
+            g = wake_gamma[r - nc - 1, j]
+    return g
+
+
+@ti.func
+def _vertex(L, j, nc, ring: ti.template(), wake_lines: ti.template()):
+    v = ti.Vector([0.0, 0.0, 0.0])
+    if L <= nc:
+        v = ti.Vector([ring[0, L, j], ring[1, L, j], ring[2, L, j]])
+    else:
+        k = L - nc - 1
+        v = ti.Vector([wake_lines[0, k, j], wake_lines[1, k, j], wake_lines[2, k, j]])
+    return v
+
+
+@ti.kernel
+def build_segments(
+    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    gamma: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    wake_lines: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    wake_gamma: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    r0: ti.i32,
+    r1: ti.i32,
+    seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1),
+):
+    """Write the segments of ring rows [r0, r1) into seg_a, seg_b (3, >=n) and seg_g (>=n,),
+    n = (r1-r0+1)*ns + (r1-r0)*(ns+1). ring: (3, nc+1, ns+1); gamma: (nc*ns,);
+    wake_lines: (3, capacity+1, ns+1); wake_gamma: (capacity, ns)."""
+    nc = ring.shape[1] - 1
+    ns = ring.shape[2] - 1
+    nr = r1 - r0
+    for m, j in ti.ndrange(nr + 1, ns):
+        L = r0 + m
+        q = m * ns + j
+        a = _vertex(L, j, nc, ring, wake_lines)
+        b = _vertex(L, j + 1, nc, ring, wake_lines)
+        for k in ti.static(range(3)):
+            seg_a[k, q] = a[k]
+            seg_b[k, q] = b[k]
+        seg_g[q] = (_row_gamma(L, j, r0, r1, nc, ns, gamma, wake_gamma)
+                    - _row_gamma(L - 1, j, r0, r1, nc, ns, gamma, wake_gamma))
+    for m, j in ti.ndrange(nr, ns + 1):
+        r = r0 + m
+        q = (nr + 1) * ns + m * (ns + 1) + j
+        a = _vertex(r, j, nc, ring, wake_lines)
+        b = _vertex(r + 1, j, nc, ring, wake_lines)
+        for k in ti.static(range(3)):
+            seg_a[k, q] = a[k]
+            seg_b[k, q] = b[k]
+        seg_g[q] = (_row_gamma(r, j - 1, r0, r1, nc, ns, gamma, wake_gamma)
+                    - _row_gamma(r, j, r0, r1, nc, ns, gamma, wake_gamma))
+
+
+def segment_count(n_rows: int, ns: int) -> int:
+    """Number of segments of a lattice of n_rows ring rows and ns strips."""
+    return (n_rows + 1) * ns + n_rows * (ns + 1)

@@ -1,0 +1,116 @@
+"""Panel loads: Kutta-Joukowski on every bound segment plus the unsteady term.
+
+Following Simpson, Palacios & Murua (2013, J. Aircraft 50(6), eqs. 21-24), the force on wing
+panel p of ring circulation G_p is
+
+    F_p = rho G_p sum_s (U_s x l_s) + rho (d phi_p/dt) A_p n_p,
+
+where s runs over the ring's bound segments in traversal order (l_s their vectors), U_s is the
+velocity of the air relative to the segment at its midpoint (freestream + induced - motion),
+and the unsteady term acts along the normal towards which a positive G lifts (the ring is
+clockwise about n_p, so the potential jump across the panel is positive). The aft segment of
+a trailing-edge ring is not bound: it cancels against the nascent wake row. Shared segments
+receive the difference of their rings' strengths through the sum over panels.
+
+phi_p is the potential jump at the middle of panel (i, j), (G_ij + G_i-1,j) / 2 with G_-1,j = 0,
+as in Katz & Plotkin (2001, sec. 13.12), rather than the ring's own G_ij: the bound vortex of
+the panel sits at its quarter chord, so the ring value over-counts the jump on the panel's
+front part. Over a flat plate the ring value puts the centre of each panel's vorticity at the
+panel's leading edge, the mid value at its middle; the impulsive-start transient (tests/
+test_validation.py) shows the difference, 9 % in CL at Ut/c = 0.5 with 4 chordwise panels.
+Both converge to the same load as the chordwise mesh is refined.
+
+Midpoints: spanwise midpoint (L, j), L = 0..nc-1, has index L*ns + j; chordwise midpoint
+(r, j), r = 0..nc-1, j = 0..ns, has index nc*ns + r*(ns+1) + j.
+"""
+import taichi as ti
+
+
+@ti.kernel
+def segment_midpoints(
+    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    ring_d: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    mid: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    mid_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
+):
+    """Midpoints (3, nc*ns + nc*(ns+1)) of the wing's bound segments and their velocities."""
+    nc = ring.shape[1] - 1
+    ns = ring.shape[2] - 1
+    for L, j in ti.ndrange(nc, ns):
+        q = L * ns + j
+        for k in ti.static(range(3)):
+            mid[k, q] = 0.5 * (ring[k, L, j] + ring[k, L, j + 1])
+            mid_d[k, q] = 0.5 * (ring_d[k, L, j] + ring_d[k, L, j + 1])
+    for r, j in ti.ndrange(nc, ns + 1):
+        q = nc * ns + r * (ns + 1) + j
+        for k in ti.static(range(3)):
+            mid[k, q] = 0.5 * (ring[k, r, j] + ring[k, r + 1, j])
+            mid_d[k, q] = 0.5 * (ring_d[k, r, j] + ring_d[k, r + 1, j])
+
+
+@ti.func
+def _kj(rho_g, vinf: ti.template(), u_ind: ti.template(), mid: ti.template(),
+        mid_d: ti.template(), q, a, b):
+    """rho G (U x l) for the segment a -> b with midpoint index q; returns (force, moment)."""
+    U = ti.Vector([vinf[0] + u_ind[0, q] - mid_d[0, q], vinf[1] + u_ind[1, q] - mid_d[1, q],
+                   vinf[2] + u_ind[2, q] - mid_d[2, q]])
+    f = rho_g * U.cross(b - a)
+    r = ti.Vector([mid[0, q], mid[1, q], mid[2, q]])
+    return f, r.cross(f)
+
+
+@ti.kernel
+def panel_loads(
+    X: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    mid: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    mid_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    u_ind: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    vinf: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    gamma: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    gamma_prev: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    normal: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    area: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    rho: ti.f64,
+    dt: ti.f64,
+    force: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    moment: ti.types.ndarray(dtype=ti.f64, ndim=2),
+):
+    """Per-panel force (3, npan), N, and its moment about the aero-frame origin (3, npan), N m.
+
+    X: (3, nc+1, ns+1) panel vertices; ring: ring vertices; mid, mid_d, u_ind: midpoints of the
+    bound segments, their velocities and the induced velocity there; vinf: (3,) freestream;
+    gamma, gamma_prev: this and the committed step's ring circulations; dt: their interval.
+    """
+    nc = ring.shape[1] - 1
+    ns = ring.shape[2] - 1
+    for p in range(nc * ns):
+        i = p // ns
+        j = p % ns
+        rho_g = rho * gamma[p]
+        v00 = ti.Vector([ring[0, i, j], ring[1, i, j], ring[2, i, j]])
+        v01 = ti.Vector([ring[0, i, j + 1], ring[1, i, j + 1], ring[2, i, j + 1]])
+        v11 = ti.Vector([ring[0, i + 1, j + 1], ring[1, i + 1, j + 1], ring[2, i + 1, j + 1]])
+        v10 = ti.Vector([ring[0, i + 1, j], ring[1, i + 1, j], ring[2, i + 1, j]])
+        f, m = _kj(rho_g, vinf, u_ind, mid, mid_d, i * ns + j, v00, v01)
+        f2, m2 = _kj(rho_g, vinf, u_ind, mid, mid_d, nc * ns + i * (ns + 1) + j + 1, v01, v11)
+        f3, m3 = _kj(rho_g, vinf, u_ind, mid, mid_d, nc * ns + i * (ns + 1) + j, v10, v00)
+        f += f2 + f3
+        m += m2 + m3
+        if i < nc - 1:
+            f4, m4 = _kj(rho_g, vinf, u_ind, mid, mid_d, (i + 1) * ns + j, v11, v10)
+            f += f4
+            m += m4
+        n = ti.Vector([normal[0, p], normal[1, p], normal[2, p]])
+        dphi = gamma[p] - gamma_prev[p]
+        if i > 0:
+            dphi += gamma[p - ns] - gamma_prev[p - ns]
+        fu = rho * 0.5 * dphi / dt * area[p] * n
+        centre = 0.25 * ti.Vector([X[0, i, j] + X[0, i + 1, j] + X[0, i, j + 1] + X[0, i + 1, j + 1],
+                                   X[1, i, j] + X[1, i + 1, j] + X[1, i, j + 1] + X[1, i + 1, j + 1],
+                                   X[2, i, j] + X[2, i + 1, j] + X[2, i, j + 1] + X[2, i + 1, j + 1]])
+        f += fu
+        m += centre.cross(fu)
+        for k in ti.static(range(3)):
+            force[k, p] = f[k]
+            moment[k, p] = m[k]

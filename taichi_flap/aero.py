@@ -1,0 +1,259 @@
+"""The unsteady vortex-lattice solver state and its two operations.
+
+Owns the flat arrays of one lifting surface (a wing, or the half of a symmetric wing), its
+nascent wake row and its frozen wake, all sized once at construction, and drives the kernels
+of ``taichi_flap.kernels``. Knows nothing of scenes, files or plotting.
+
+Frames: everything is in the aero frame, the frame of the wind tunnel, in which the air far
+away moves with the freestream ``v_inf`` (m/s). Vertex grids are (3, nc+1, ns+1) arrays in m,
+i chordwise from the leading edge, j spanwise; with ``symmetric`` the plane y = 0 is a mirror
+and the grid is the half with y >= 0.
+
+Two time scales (Senda et al., sec. 2.6): ``evaluate`` is called every dynamics step dt and
+solves the bound circulation for a trial geometry without changing any state; ``advance``
+commits an evaluated step. The nascent wake row always runs from the current trailing edge to
+the last shed line and carries the trailing-edge circulation (implicit Kutta condition). Every
+``shed_every`` commits it is frozen into the wake and, with a free wake, every wake vertex is
+moved by its induced velocity over one shedding interval (forward Euler); at every commit all
+wake vertices move with the freestream over dt. ``shed_every = 1`` is the ordinary UVLM of
+Katz & Plotkin (2001, sec. 13.12).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import runtime
+from .errors import NumericalError
+from .kernels import biot_savart, geometry, influence, lattice, loads, wake
+
+_MIRROR = np.array([1.0, -1.0, 1.0])
+
+
+@dataclass(frozen=True)
+class AeroConfig:
+    """Settings of one lattice. Lengths m, speeds m/s, density kg/m^3, times s."""
+
+    nc: int
+    ns: int
+    rho: float
+    v_inf: tuple[float, float, float]
+    dt: float
+    core_radius: float
+    symmetric: bool = False
+    shed_every: int = 1
+    free_wake: bool = True
+    wake_rows: int = 100          # capacity: the oldest rows beyond it are dropped
+    span_fraction: tuple[float, ...] | None = None  # collocation point within each strip
+
+
+@dataclass(frozen=True)
+class AeroLoads:
+    """The result of one evaluation.
+
+    gamma: (nc*ns,) ring circulations, m^2/s, panel p = i*ns + j.
+    force_panel, moment_panel: (3, nc*ns) force on each modelled panel (N) and its moment
+    about the aero-frame origin (N m). force, moment: totals over the whole wing, the mirror
+    half included when symmetric (moment about the origin). ring: (3, nc+1, ns+1) the ring
+    vertices of the evaluated geometry (needed to commit it).
+    """
+
+    gamma: np.ndarray
+    force_panel: np.ndarray
+    moment_panel: np.ndarray
+    force: np.ndarray
+    moment: np.ndarray
+    ring: np.ndarray
+
+    def moment_about(self, point) -> np.ndarray:
+        """Total moment (3,) about ``point`` (3,) in the aero frame, N m."""
+        return self.moment - np.cross(np.asarray(point, float), self.force)
+
+
+class VortexLattice:
+    """One lifting surface with its wake; see the module docstring."""
+
+    def __init__(self, cfg: AeroConfig, X0: np.ndarray):
+        """cfg: the settings; X0: (3, nc+1, ns+1) panel vertices at t = 0 (the first shed
+        line is the trailing edge there)."""
+        runtime.ensure()
+        if cfg.nc < 1 or cfg.ns < 1:
+            raise ValueError("need at least one panel in each direction")
+        self.cfg = cfg
+        nc, ns, cap = cfg.nc, cfg.ns, max(int(cfg.wake_rows), 1)
+        self.nc, self.ns, self.cap = nc, ns, cap
+        npan = nc * ns
+        f = np.float64
+        self.v_inf = np.asarray(cfg.v_inf, f).reshape(3).copy()
+        self.rc4 = float(cfg.core_radius) ** 4
+        self.sym = 1 if cfg.symmetric else 0
+        sfrac = np.full(ns, 0.5) if cfg.span_fraction is None else np.asarray(cfg.span_fraction, f)
+        if sfrac.shape != (ns,):
+            raise ValueError(f"span_fraction needs {ns} entries")
+        self.s_frac = np.ascontiguousarray(sfrac)
+        # geometry scratch
+        self.ring = np.zeros((3, nc + 1, ns + 1))
+        self.ring_d = np.zeros_like(self.ring)
+        self.colloc = np.zeros((3, npan))
+        self.colloc_d = np.zeros((3, npan))
+        self.normal = np.zeros((3, npan))
+        self.area = np.zeros(npan)
+        self.A = np.zeros((npan, npan))
+        self.shed_line = np.zeros((3, ns + 1))
+        nmid = nc * ns + nc * (ns + 1)
+        self.mid = np.zeros((3, nmid))
+        self.mid_d = np.zeros((3, nmid))
+        self.u_mid = np.zeros((3, nmid))
+        self.u_col = np.zeros((3, npan))
+        # wake: lines newest first (line 0 = last shed line), row k between lines k and k+1
+        self.wake_lines = np.zeros((3, cap + 1, ns + 1))
+        self.wake_gamma = np.zeros((cap, ns))
+        self.n_rows = 0
+        self.u_wake = np.zeros((3, (cap + 1) * (ns + 1)))
+        nseg = lattice.segment_count(nc + 1 + cap, ns)
+        self.seg_a = np.zeros((3, nseg))
+        self.seg_b = np.zeros((3, nseg))
+        self.seg_g = np.zeros(nseg)
+        self.gamma_prev = np.zeros(npan)
+        self.steps = 0          # committed steps
+        self.last: AeroLoads | None = None
+        X0 = self._check_grid(X0)
+        geometry.panel_geometry(X0, np.zeros_like(X0), self.s_frac, self.ring, self.ring_d,
+                                self.colloc, self.colloc_d, self.normal, self.area)
+        self.wake_lines[:, 0, :] = self.ring[:, nc, :]
+
+    # ------------------------------------------------------------------ helpers
+    def _check_grid(self, X) -> np.ndarray:
+        X = np.ascontiguousarray(X, dtype=np.float64)
+        if X.shape != (3, self.nc + 1, self.ns + 1):
+            raise ValueError(f"vertex grid must be (3, {self.nc + 1}, {self.ns + 1}), got {X.shape}")
+        return X
+
+    @property
+    def n_lines(self) -> int:
+        """Wake lines in use (the last shed line included)."""
+        return self.n_rows + 1
+
+    def _segments(self, ring, gamma, r0: int) -> int:
+        """Fill the segment arrays with ring rows [r0, nc+1+n_rows); return their count."""
+        r1 = self.nc + 1 + self.n_rows
+        lattice.build_segments(ring, gamma, self.wake_lines, self.wake_gamma, r0, r1,
+                               self.seg_a, self.seg_b, self.seg_g)
+        return lattice.segment_count(r1 - r0, self.ns)
+
+    def _velocity(self, pts, n_pts, n_seg, out):
+        biot_savart.velocity_at_points(pts, n_pts, self.seg_a, self.seg_b, self.seg_g, n_seg,
+                                       self.rc4, self.sym, out)
+
+    # ------------------------------------------------------------------ the two operations
+    def evaluate(self, X, Xd) -> AeroLoads:
+        """Circulation and loads for panel vertices X (3, nc+1, ns+1), m, moving with Xd, m/s,
+        one step dt after the last committed one. Changes no state.
+
+        Raises NumericalError (step = the step being evaluated) on a non-finite result.
+        """
+        X, Xd = self._check_grid(X), self._check_grid(Xd)
+        nc, ns = self.nc, self.ns
+        npan = nc * ns
+        geometry.panel_geometry(X, Xd, self.s_frac, self.ring, self.ring_d, self.colloc,
+                                self.colloc_d, self.normal, self.area)
+        np.copyto(self.shed_line, self.wake_lines[:, 0, :])
+        influence.influence_matrix(self.ring, self.shed_line, self.colloc, self.normal,
+                                   self.rc4, self.sym, self.A)
+        # wake-induced velocity at the collocation points (frozen rows only; the nascent row
+        # belongs to the unknowns through the matrix)
+        if self.n_rows > 0:
+            n = self._segments(self.ring, self.gamma_prev, nc + 1)
+            self._velocity(self.colloc, npan, n, self.u_col)
+        else:
+            self.u_col.fill(0.0)
+        # no normal flow through the wing: A gamma = -(v_inf - v_motion + v_wake) . n
+        rhs = -np.einsum("kp,kp->p", self.normal,
+                         self.v_inf[:, None] - self.colloc_d + self.u_col)
+        t = self.steps * self.cfg.dt
+        if not (np.all(np.isfinite(self.A)) and np.all(np.isfinite(rhs))):
+            raise NumericalError(self.steps, t, "non-finite influence matrix or right-hand side")
+        try:
+            gamma = np.linalg.solve(self.A, rhs)
+        except np.linalg.LinAlgError as exc:
+            raise NumericalError(self.steps, t, f"singular influence matrix ({exc})") from None
+        # loads: velocity at the bound segments' midpoints due to everything
+        n = self._segments(self.ring, gamma, 0)
+        loads.segment_midpoints(self.ring, self.ring_d, self.mid, self.mid_d)
+        self._velocity(self.mid, self.mid.shape[1], n, self.u_mid)
+        fp = np.zeros((3, npan))
+        mp = np.zeros((3, npan))
+        loads.panel_loads(X, self.ring, self.mid, self.mid_d, self.u_mid, self.v_inf, gamma,
+                          self.gamma_prev, self.normal, self.area, self.cfg.rho, self.cfg.dt,
+                          fp, mp)
+        force = fp.sum(axis=1)
+        moment = mp.sum(axis=1)
+        if self.sym:
+            # the mirror half: F' = M F, and the moment (a pseudovector) M' = -M (r x F)
+            force = force + _MIRROR * force
+            moment = moment - _MIRROR * moment
+        if not (np.all(np.isfinite(gamma)) and np.all(np.isfinite(fp))):
+            raise NumericalError(self.steps, t, "non-finite circulation or load")
+        return AeroLoads(gamma, fp, mp, force, moment, self.ring.copy())
+
+    def advance(self, result: AeroLoads) -> None:
+        """Commit an evaluated step: circulation history, shedding, roll-up, convection."""
+        nc, ns, cfg = self.nc, self.ns, self.cfg
+        np.copyto(self.gamma_prev, result.gamma)
+        n_step = self.steps
+        self.steps += 1
+        self.last = result
+        if n_step % cfg.shed_every == 0:
+            if n_step > 0:
+                self._shed(result)
+            if cfg.free_wake:
+                n = self._segments(result.ring, result.gamma, 0)
+                npts = self.n_lines * (ns + 1)
+                flat = self.wake_lines.reshape(3, -1)
+                self._velocity(flat, npts, n, self.u_wake)
+                if not np.all(np.isfinite(self.u_wake[:, :npts])):
+                    raise NumericalError(n_step, n_step * cfg.dt, "non-finite wake velocity")
+                wake.displace(flat, npts, self.u_wake, cfg.shed_every * cfg.dt, np.zeros(3))
+        flat = self.wake_lines.reshape(3, -1)
+        wake.displace(flat, self.n_lines * (ns + 1), self.u_wake, 0.0, self.v_inf * cfg.dt)
+
+    def _shed(self, result: AeroLoads) -> None:
+        """Freeze the nascent row: the trailing edge becomes wake line 0, the row between it
+        and the old last shed line takes the trailing-edge circulation; the oldest row goes
+        when the capacity is reached."""
+        nc, ns = self.nc, self.ns
+        keep = min(self.n_rows, self.cap - 1)
+        self.wake_lines[:, 1:keep + 2] = self.wake_lines[:, 0:keep + 1]  # numpy copes with the overlap
+        self.wake_gamma[1:keep + 1] = self.wake_gamma[0:keep]
+        self.wake_lines[:, 0, :] = result.ring[:, nc, :]
+        self.wake_gamma[0] = result.gamma[(nc - 1) * ns:]
+        self.n_rows = keep + 1
+
+    # ------------------------------------------------------------------ queries
+    def induced_velocity(self, points, result: AeroLoads | None = None) -> np.ndarray:
+        """Velocity (3, n) induced by wing, nascent row, wake and images at points (3, n), m,
+        for the wing state of ``result`` (default: the last committed one) and the current
+        wake. The freestream is not included."""
+        result = result or self.last
+        pts = np.ascontiguousarray(points, dtype=np.float64).reshape(3, -1)
+        out = np.zeros_like(pts)
+        if result is None:
+            return out
+        n = self._segments(result.ring, result.gamma, 0)
+        self._velocity(pts, pts.shape[1], n, out)
+        return out
+
+    def strip_circulation(self, result: AeroLoads | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(bound, free): per strip (ns,), the summed strengths of the spanwise segments on
+        the wing (bound, lines 0..nc-1) and in the nascent row and wake (free), m^2/s.
+        Kelvin's theorem for a start from rest: bound + free = 0."""
+        result = result or self.last
+        nc, ns = self.nc, self.ns
+        self._segments(result.ring, result.gamma, 0)
+        sp = self.seg_g[: (nc + 1 + self.n_rows + 1) * ns].reshape(-1, ns)
+        return sp[:nc].sum(axis=0), sp[nc:].sum(axis=0)
+
+    def wake_geometry(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lines (3, n_rows+1, ns+1) m, newest first; strengths (n_rows, ns) m^2/s)."""
+        return (self.wake_lines[:, : self.n_lines].copy(), self.wake_gamma[: self.n_rows].copy())

@@ -1,0 +1,41 @@
+"""Writers for a run's output folder; every file is written atomically (a temporary file in
+the same folder, then a rename), so an interrupted run never leaves a torn file."""
+from __future__ import annotations
+
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+
+def atomic_write(path, data: str | bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and os.replace."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    mode = "wb" if isinstance(data, bytes) else "w"
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, mode) as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_run(outdir, summary: dict, columns, table: np.ndarray, scene_raw: dict) -> None:
+    """summary.json, timeseries.csv (one row per step) and scene.yaml in ``outdir``."""
+    outdir = Path(outdir)
+    buf = io.StringIO()
+    buf.write(",".join(columns) + "\n")
+    np.savetxt(buf, table, delimiter=",", fmt="%.10g")
+    atomic_write(outdir / "timeseries.csv", buf.getvalue())
+    atomic_write(outdir / "scene.yaml", yaml.safe_dump(scene_raw, sort_keys=False))
+    atomic_write(outdir / "summary.json", json.dumps(summary, indent=2, allow_nan=True) + "\n")

@@ -1,0 +1,51 @@
+"""The one place that calls ``ti.init``.
+
+Owns the choice of backend (CPU by default, GPU on request), the floating-point precision
+(float64) and the number of CPU threads. Every other module calls :func:`ensure` before
+launching a kernel; nothing else may call ``ti.init``.
+"""
+from __future__ import annotations
+
+import os
+import sys
+
+import taichi as ti
+
+_ARCH: str | None = None
+
+
+def ensure(arch: str = "cpu", threads: int | None = None, quiet: bool = False) -> str:
+    """Initialise Taichi once and return the backend in use ("cpu", "cuda" or "vulkan").
+
+    arch: "cpu" or "gpu". "gpu" tries CUDA, then Vulkan; when neither is there it says so in
+    one line on stderr and runs on the CPU. A second call is a no-op that returns the backend
+    chosen first (Taichi cannot be re-initialised without losing every kernel).
+    threads: CPU threads; default all cores.
+    """
+    global _ARCH
+    if _ARCH is not None:
+        return _ARCH
+    if arch not in ("cpu", "gpu"):
+        raise ValueError(f"arch must be 'cpu' or 'gpu', got {arch!r}")
+    common = dict(default_fp=ti.f64, default_ip=ti.i32, log_level=ti.WARN)
+    if arch == "gpu":
+        for name, backend in (("cuda", ti.cuda), ("vulkan", ti.vulkan)):
+            try:
+                ti.init(arch=backend, **common)
+            except Exception:  # noqa: BLE001 - any failure means "not this backend"
+                continue
+            if ti.lang.impl.current_cfg().arch == backend:
+                _ARCH = name
+                return _ARCH
+        if not quiet:
+            print("taichi_flap: no GPU backend (CUDA or Vulkan) available; running on the CPU",
+                  file=sys.stderr)
+    n = threads or os.cpu_count() or 1
+    ti.init(arch=ti.cpu, cpu_max_num_threads=n, **common)
+    _ARCH = "cpu"
+    return _ARCH
+
+
+def backend() -> str | None:
+    """The backend chosen by :func:`ensure`, or None before it was called."""
+    return _ARCH

@@ -1,0 +1,241 @@
+"""Scene files: YAML -> validated, frozen dataclasses.
+
+Every error is a SceneError that names the file, the key (dotted path) and what was expected.
+Degrees exist only here: angles are converted to radians on the way in. Knows nothing of
+Taichi.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from . import kinematics, wing
+from .errors import SceneError
+
+
+@dataclass(frozen=True)
+class WingScene:
+    """A ``model: wing`` scene: one rigid wing with a prescribed motion (SI units)."""
+
+    name: str
+    file: str
+    density: float            # kg/m^3
+    speed: float              # m/s, freestream along +x
+    planform: wing.Planform
+    nc: int
+    ns: int                   # per half span when symmetric, else across the whole span
+    spacing: str              # "uniform" | "cosine"
+    symmetric: bool
+    motion: kinematics.WingMotion
+    dt: float                 # s
+    duration: float           # s
+    free_wake: bool
+    shed_every: int
+    wake_rows: int | None     # None: keep every row
+    core_radius: float        # m
+    arch: str                 # "cpu" | "gpu"
+    raw: dict                 # the scene as read, for the copy in the output folder
+
+    @property
+    def steps(self) -> int:
+        return int(math.floor(self.duration / self.dt + 1e-9)) + 1
+
+
+class _Reader:
+    """Typed access to a nested mapping that reports errors with file and dotted key."""
+
+    def __init__(self, file: str):
+        self.file = file
+
+    def fail(self, key: str, expected: str):
+        raise SceneError(self.file, key, expected)
+
+    def section(self, d: dict, key: str, allowed: set[str], required: bool = True) -> dict:
+        v = d.get(key.rsplit(".", 1)[-1]) if d is not None else None
+        if v is None:
+            if required:
+                self.fail(key, "missing section (expected a mapping)")
+            return {}
+        if not isinstance(v, dict):
+            self.fail(key, f"expected a mapping, got {type(v).__name__}")
+        self.only(v, key, allowed)
+        return v
+
+    def only(self, d: dict, key: str, allowed: set[str]):
+        for k in d:
+            if k not in allowed:
+                where = f"{key}.{k}" if key else str(k)
+                self.fail(where, f"unknown key (expected one of: {', '.join(sorted(allowed))})")
+
+    def num(self, d: dict, key: str, default=None, lo=None, lo_open=False, hi=None,
+            integer=False) -> Any:
+        name = key.rsplit(".", 1)[-1]
+        if name not in d or d[name] is None:
+            if default is None:
+                self.fail(key, "missing (expected " + ("an integer" if integer else "a number") + ")")
+            return default
+        v = d[name]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
+            self.fail(key, f"expected {'an integer' if integer else 'a number'}, got {v!r}")
+        if not math.isfinite(v):
+            self.fail(key, f"expected a finite number, got {v!r}")
+        if lo is not None and (v <= lo if lo_open else v < lo):
+            self.fail(key, f"expected a value {'>' if lo_open else '>='} {lo}, got {v!r}")
+        if hi is not None and v > hi:
+            self.fail(key, f"expected a value <= {hi}, got {v!r}")
+        return int(v) if integer else float(v)
+
+    def boolean(self, d: dict, key: str, default: bool) -> bool:
+        name = key.rsplit(".", 1)[-1]
+        v = d.get(name, default)
+        if not isinstance(v, bool):
+            self.fail(key, f"expected true or false, got {v!r}")
+        return v
+
+    def choice(self, d: dict, key: str, options, default=None) -> str:
+        name = key.rsplit(".", 1)[-1]
+        v = d.get(name, default)
+        if v is None:
+            self.fail(key, f"missing (expected one of: {', '.join(options)})")
+        if v not in options:
+            self.fail(key, f"expected one of: {', '.join(options)}, got {v!r}")
+        return v
+
+    def text(self, d: dict, key: str) -> str:
+        v = d.get(key)
+        if not isinstance(v, str) or not v.strip():
+            self.fail(key, "expected a non-empty string")
+        return v
+
+
+_MOTION_KEYS = {
+    "steady": {"alpha_deg"},
+    "impulsive": {"alpha_deg"},
+    "heave": {"alpha_deg", "amplitude", "reduced_frequency"},
+    "pitch": {"alpha_deg", "amplitude_deg", "reduced_frequency", "pivot"},
+    "flap": {"alpha_deg", "amplitude_deg", "frequency"},
+}
+
+
+def read_yaml(path) -> dict:
+    """The mapping in a YAML file; SceneError for a missing file or a syntax error."""
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except FileNotFoundError:
+        raise SceneError(str(path), "", "file not found") from None
+    except OSError as exc:
+        raise SceneError(str(path), "", f"cannot read the file ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise SceneError(str(path), "", f"YAML syntax error{where}") from None
+    if not isinstance(data, dict):
+        raise SceneError(str(path), "", "expected a mapping at the top level")
+    return data
+
+
+def load(path, overrides: dict | None = None) -> WingScene:
+    """Read and validate a scene file. ``overrides`` is merged into the mapping first
+    (nested dicts merge), so tests and studies can shorten a shipped scene."""
+    data = read_yaml(path)
+    if overrides:
+        data = _merge(data, overrides)
+    return parse(data, str(path))
+
+
+def _merge(a: dict, b: dict) -> dict:
+    out = dict(a)
+    for k, v in b.items():
+        out[k] = _merge(a[k], v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
+    return out
+
+
+def parse(data: dict, file: str = "<scene>") -> WingScene:
+    """Validate a scene mapping; see docs/scenes.md for every key and default."""
+    r = _Reader(file)
+    r.only(data, "", {"name", "model", "fluid", "wing", "motion", "time", "wake", "arch"})
+    name = r.text(data, "name")
+    model = r.choice(data, "model", ("wing",))
+    arch = r.choice(data, "arch", ("cpu", "gpu"), default="cpu")
+    fluid = r.section(data, "fluid", {"density", "speed"})
+    rho = r.num(fluid, "fluid.density", default=1.225, lo=0.0, lo_open=True)
+    speed = r.num(fluid, "fluid.speed", lo=0.0, lo_open=True)
+
+    w = r.section(data, "wing", {"planform", "panels", "symmetric"})
+    pl = r.section(w, "wing.planform", {"kind", "aspect_ratio", "chord", "leading_edge",
+                                        "trailing_edge"})
+    kind = r.choice(pl, "wing.planform.kind", ("rectangle", "outline"))
+    if kind == "rectangle":
+        r.only(pl, "wing.planform", {"kind", "aspect_ratio", "chord"})
+        ar = r.num(pl, "wing.planform.aspect_ratio", lo=0.0, lo_open=True)
+        chord = r.num(pl, "wing.planform.chord", lo=0.0, lo_open=True)
+        planform = wing.rectangle(ar, chord)
+    else:
+        r.only(pl, "wing.planform", {"kind", "leading_edge", "trailing_edge"})
+        for key in ("leading_edge", "trailing_edge"):
+            if key not in pl:
+                r.fail(f"wing.planform.{key}", "missing (expected a list of [y, x] points in m)")
+        try:
+            planform = wing.outline(pl["leading_edge"], pl["trailing_edge"])
+        except (ValueError, TypeError) as exc:
+            r.fail("wing.planform", f"invalid outline: {exc}")
+    pan = r.section(w, "wing.panels", {"chordwise", "spanwise", "spacing"})
+    nc = r.num(pan, "wing.panels.chordwise", lo=1, integer=True)
+    ns = r.num(pan, "wing.panels.spanwise", lo=1, integer=True)
+    spacing = r.choice(pan, "wing.panels.spacing", ("uniform", "cosine"), default="uniform")
+    symmetric = r.boolean(w, "wing.symmetric", True)
+
+    mo = data.get("motion")
+    if not isinstance(mo, dict):
+        r.fail("motion", "missing section (expected a mapping with a kind)")
+    mkind = r.choice(mo, "motion.kind", kinematics.KINDS)
+    r.only(mo, "motion", {"kind"} | _MOTION_KEYS[mkind])
+    alpha = math.radians(r.num(mo, "motion.alpha_deg", default=0.0, lo=-90.0, hi=90.0))
+    c = planform.mean_chord
+    kw = dict(kind=mkind, alpha=alpha)
+    if mkind in ("heave", "pitch"):
+        k = r.num(mo, "motion.reduced_frequency", lo=0.0, lo_open=True)
+        kw["omega"] = 2.0 * k * speed / c
+        if mkind == "heave":
+            kw["h_amp"] = r.num(mo, "motion.amplitude", lo=0.0) * c
+        else:
+            kw["a_amp"] = math.radians(r.num(mo, "motion.amplitude_deg", lo=0.0, hi=90.0))
+            kw["pivot"] = r.num(mo, "motion.pivot", default=0.25) * planform.chord(0.0)
+    elif mkind == "flap":
+        kw["omega"] = 2.0 * math.pi * r.num(mo, "motion.frequency", lo=0.0, lo_open=True)
+        kw["b_amp"] = math.radians(r.num(mo, "motion.amplitude_deg", lo=0.0, hi=90.0))
+    motion = kinematics.WingMotion(**kw)
+
+    tm = r.section(data, "time", {"dt", "duration"})
+    dt = r.num(tm, "time.dt", lo=0.0, lo_open=True)
+    duration = r.num(tm, "time.duration", lo=0.0, lo_open=True)
+    if duration < dt:
+        r.fail("time.duration", f"expected at least one step (duration >= dt = {dt})")
+
+    wk = r.section(data, "wake", {"free", "shed_every", "rows", "periods", "core_radius"},
+                   required=False)
+    free = r.boolean(wk, "wake.free", True)
+    shed_every = r.num(wk, "wake.shed_every", default=1, lo=1, integer=True)
+    if "rows" in wk and "periods" in wk:
+        r.fail("wake", "give either rows or periods, not both")
+    rows = None
+    if "rows" in wk:
+        rows = r.num(wk, "wake.rows", lo=1, integer=True)
+    elif "periods" in wk:
+        periods = r.num(wk, "wake.periods", lo=0.0, lo_open=True)
+        if not motion.periodic:
+            r.fail("wake.periods", f"needs a periodic motion (heave, pitch or flap), not {mkind}")
+        rows = max(1, int(round(periods * motion.period / (shed_every * dt))))
+    core = r.num(wk, "wake.core_radius", default=0.01 * c, lo=0.0, lo_open=True)
+
+    return WingScene(name=name, file=file, density=rho, speed=speed, planform=planform, nc=nc,
+                     ns=ns, spacing=spacing, symmetric=symmetric, motion=motion, dt=dt,
+                     duration=duration, free_wake=free, shed_every=shed_every, wake_rows=rows,
+                     core_radius=core, arch=arch, raw=data)
