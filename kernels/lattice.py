@@ -1,13 +1,14 @@
 """Vortex lattices as flat lists of straight segments.
 
-The wing, its nascent wake row and the frozen wake form one structured lattice of ring rows:
+The wing, its nascent wake row and the shed wake form one structured lattice of ring rows:
 
     row r = 0 .. nc-1       wing rings            strength gamma[r*ns + j]
     row r = nc              nascent wake row      strength gamma[(nc-1)*ns + j] (Kutta condition)
-    row r = nc+1+k          frozen wake row k     strength wake_gamma[k, j] (k = 0 newest)
+    row r = nc+1+k          shed wake row k       strength wake_gamma[k, j] (k = 0 newest)
 
-bounded by vertex lines L = 0 .. nc (the wing's ring lines, ring[:, L, :]) and L = nc+1+k (the
-wake lines, wake_lines[:, k, :]; wake line 0 is the last shed line, where the nascent row ends).
+bounded by vertex lines L = 0 .. nc (the wing's ring lines, ring[:, L, :]; line nc is the
+trailing edge), L = nc+1 (the end of the nascent row, shed_line[:, :], which moves with the
+wing) and L = nc+2+k (the material wake lines, wake_lines[:, k, :], k = 0 the last shed).
 A sub-lattice of rows [r0, r1) is emitted segment by segment, each interior segment once with
 the difference of its two rings' strengths (Katz & Plotkin 2001, sec. 12.3):
 
@@ -34,12 +35,14 @@ def _row_gamma(r, j, r0, r1, nc, ns, gamma: ti.template(), wake_gamma: ti.templa
 
 
 @ti.func
-def _vertex(L, j, nc, ring: ti.template(), wake_lines: ti.template()):
+def _vertex(L, j, nc, ring: ti.template(), shed_line: ti.template(), wake_lines: ti.template()):
     v = ti.Vector([0.0, 0.0, 0.0])
     if L <= nc:
         v = ti.Vector([ring[0, L, j], ring[1, L, j], ring[2, L, j]])
+    elif L == nc + 1:
+        v = ti.Vector([shed_line[0, j], shed_line[1, j], shed_line[2, j]])
     else:
-        k = L - nc - 1
+        k = L - nc - 2
         v = ti.Vector([wake_lines[0, k, j], wake_lines[1, k, j], wake_lines[2, k, j]])
     return v
 
@@ -48,6 +51,7 @@ def _vertex(L, j, nc, ring: ti.template(), wake_lines: ti.template()):
 def build_segments(
     ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
     gamma: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    shed_line: ti.types.ndarray(dtype=ti.f64, ndim=2),
     wake_lines: ti.types.ndarray(dtype=ti.f64, ndim=3),
     wake_gamma: ti.types.ndarray(dtype=ti.f64, ndim=2),
     r0: ti.i32,
@@ -58,15 +62,15 @@ def build_segments(
 ):
     """Write the segments of ring rows [r0, r1) into seg_a, seg_b (3, >=n) and seg_g (>=n,),
     n = (r1-r0+1)*ns + (r1-r0)*(ns+1). ring: (3, nc+1, ns+1); gamma: (nc*ns,);
-    wake_lines: (3, capacity+1, ns+1); wake_gamma: (capacity, ns)."""
+    shed_line: (3, ns+1); wake_lines: (3, capacity, ns+1); wake_gamma: (capacity, ns)."""
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     nr = r1 - r0
     for m, j in ti.ndrange(nr + 1, ns):
         L = r0 + m
         q = m * ns + j
-        a = _vertex(L, j, nc, ring, wake_lines)
-        b = _vertex(L, j + 1, nc, ring, wake_lines)
+        a = _vertex(L, j, nc, ring, shed_line, wake_lines)
+        b = _vertex(L, j + 1, nc, ring, shed_line, wake_lines)
         for k in ti.static(range(3)):
             seg_a[k, q] = a[k]
             seg_b[k, q] = b[k]
@@ -75,8 +79,8 @@ def build_segments(
     for m, j in ti.ndrange(nr, ns + 1):
         r = r0 + m
         q = (nr + 1) * ns + m * (ns + 1) + j
-        a = _vertex(r, j, nc, ring, wake_lines)
-        b = _vertex(r + 1, j, nc, ring, wake_lines)
+        a = _vertex(r, j, nc, ring, shed_line, wake_lines)
+        b = _vertex(r + 1, j, nc, ring, shed_line, wake_lines)
         for k in ti.static(range(3)):
             seg_a[k, q] = a[k]
             seg_b[k, q] = b[k]

@@ -11,12 +11,23 @@ and the grid is the half with y >= 0.
 
 Two time scales (Senda et al., sec. 2.6): ``evaluate`` is called every dynamics step dt and
 solves the bound circulation for a trial geometry without changing any state; ``advance``
-commits an evaluated step. The nascent wake row always runs from the current trailing edge to
-the last shed line and carries the trailing-edge circulation (implicit Kutta condition). Every
-``shed_every`` commits it is frozen into the wake and, with a free wake, every wake vertex is
-moved by its induced velocity over one shedding interval (forward Euler); at every commit all
-wake vertices move with the freestream over dt. ``shed_every = 1`` is the ordinary UVLM of
-Katz & Plotkin (2001, sec. 13.12).
+commits an evaluated step. The wake behind the trailing edge (TE) is, in order:
+
+- the nascent row, from the TE to the shed line E = TE + f (v_inf - v_TE) T_shed, which moves
+  with the wing; it carries the current TE circulation (implicit Kutta condition);
+- the newest shed row, from E to the last shed line, carrying the TE circulation at the last
+  shedding: between sheddings it stretches as the wing moves;
+- older shed rows between material wake lines.
+
+Every ``shed_every`` commits (T_shed = shed_every dt) the line E becomes a material wake line and
+a new row with the current TE circulation starts in front of it; with a free wake every material
+vertex then moves by its induced velocity over one shedding interval (forward Euler). At every
+commit all material vertices move with the freestream over dt. With shed_every = 1 this is the
+UVLM of Katz & Plotkin (2001, sec. 13.12). f, the shed offset, places the vorticity shed over an
+interval at that fraction of the interval's travel: 1 puts it where the fluid carries the TE
+line, K&P recommend 0.2 to 0.3 (sec. 13.10). The error in lift falls only as the square root of
+the mesh size with f = 1, and much faster near 0.25, against Wagner's and Theodorsen's 2D
+solutions (tools/shed_offset_2d.py); 0.25 is the default.
 """
 from __future__ import annotations
 
@@ -46,6 +57,7 @@ class AeroConfig:
     free_wake: bool = True
     wake_rows: int = 100          # capacity: the oldest rows beyond it are dropped
     span_fraction: tuple[float, ...] | None = None  # collocation point within each strip
+    shed_offset: float = 0.25     # f in the module docstring
 
 
 @dataclass(frozen=True)
@@ -56,7 +68,8 @@ class AeroLoads:
     force_panel, moment_panel: (3, nc*ns) force on each modelled panel (N) and its moment
     about the aero-frame origin (N m). force, moment: totals over the whole wing, the mirror
     half included when symmetric (moment about the origin). ring: (3, nc+1, ns+1) the ring
-    vertices of the evaluated geometry (needed to commit it).
+    vertices of the evaluated geometry and shed_line: (3, ns+1) the end of its nascent row (both
+    needed to commit it).
     """
 
     gamma: np.ndarray
@@ -65,6 +78,7 @@ class AeroLoads:
     force: np.ndarray
     moment: np.ndarray
     ring: np.ndarray
+    shed_line: np.ndarray
 
     def moment_about(self, point) -> np.ndarray:
         """Total moment (3,) about ``point`` (3,) in the aero frame, N m."""
@@ -74,9 +88,7 @@ class AeroLoads:
 class VortexLattice:
     """One lifting surface with its wake; see the module docstring."""
 
-    def __init__(self, cfg: AeroConfig, X0: np.ndarray):
-        """cfg: the settings; X0: (3, nc+1, ns+1) panel vertices at t = 0 (the first shed
-        line is the trailing edge there)."""
+    def __init__(self, cfg: AeroConfig):
         runtime.ensure()
         if cfg.nc < 1 or cfg.ns < 1:
             raise ValueError("need at least one panel in each direction")
@@ -106,11 +118,11 @@ class VortexLattice:
         self.mid_d = np.zeros((3, nmid))
         self.u_mid = np.zeros((3, nmid))
         self.u_col = np.zeros((3, npan))
-        # wake: lines newest first (line 0 = last shed line), row k between lines k and k+1
-        self.wake_lines = np.zeros((3, cap + 1, ns + 1))
+        # wake: material lines newest first; row k ends on line k (row 0 starts on shed_line)
+        self.wake_lines = np.zeros((3, cap, ns + 1))
         self.wake_gamma = np.zeros((cap, ns))
         self.n_rows = 0
-        self.u_wake = np.zeros((3, (cap + 1) * (ns + 1)))
+        self.u_wake = np.zeros((3, cap * (ns + 1)))
         nseg = lattice.segment_count(nc + 1 + cap, ns)
         self.seg_a = np.zeros((3, nseg))
         self.seg_b = np.zeros((3, nseg))
@@ -118,10 +130,6 @@ class VortexLattice:
         self.gamma_prev = np.zeros(npan)
         self.steps = 0          # committed steps
         self.last: AeroLoads | None = None
-        X0 = self._check_grid(X0)
-        geometry.panel_geometry(X0, np.zeros_like(X0), self.s_frac, self.ring, self.ring_d,
-                                self.colloc, self.colloc_d, self.normal, self.area)
-        self.wake_lines[:, 0, :] = self.ring[:, nc, :]
 
     # ------------------------------------------------------------------ helpers
     def _check_grid(self, X) -> np.ndarray:
@@ -130,15 +138,10 @@ class VortexLattice:
             raise ValueError(f"vertex grid must be (3, {self.nc + 1}, {self.ns + 1}), got {X.shape}")
         return X
 
-    @property
-    def n_lines(self) -> int:
-        """Wake lines in use (the last shed line included)."""
-        return self.n_rows + 1
-
-    def _segments(self, ring, gamma, r0: int) -> int:
+    def _segments(self, ring, gamma, shed_line, r0: int) -> int:
         """Fill the segment arrays with ring rows [r0, nc+1+n_rows); return their count."""
         r1 = self.nc + 1 + self.n_rows
-        lattice.build_segments(ring, gamma, self.wake_lines, self.wake_gamma, r0, r1,
+        lattice.build_segments(ring, gamma, shed_line, self.wake_lines, self.wake_gamma, r0, r1,
                                self.seg_a, self.seg_b, self.seg_g)
         return lattice.segment_count(r1 - r0, self.ns)
 
@@ -158,13 +161,16 @@ class VortexLattice:
         npan = nc * ns
         geometry.panel_geometry(X, Xd, self.s_frac, self.ring, self.ring_d, self.colloc,
                                 self.colloc_d, self.normal, self.area)
-        np.copyto(self.shed_line, self.wake_lines[:, 0, :])
+        # the end of the nascent row: f of the fluid's travel past the TE in one interval
+        te, te_d = self.ring[:, nc, :], self.ring_d[:, nc, :]
+        t_shed = self.cfg.shed_every * self.cfg.dt
+        np.copyto(self.shed_line, te + self.cfg.shed_offset * t_shed * (self.v_inf[:, None] - te_d))
         influence.influence_matrix(self.ring, self.shed_line, self.colloc, self.normal,
                                    self.rc4, self.sym, self.A)
-        # wake-induced velocity at the collocation points (frozen rows only; the nascent row
+        # wake-induced velocity at the collocation points (shed rows only; the nascent row
         # belongs to the unknowns through the matrix)
         if self.n_rows > 0:
-            n = self._segments(self.ring, self.gamma_prev, nc + 1)
+            n = self._segments(self.ring, self.gamma_prev, self.shed_line, nc + 1)
             self._velocity(self.colloc, npan, n, self.u_col)
         else:
             self.u_col.fill(0.0)
@@ -179,7 +185,7 @@ class VortexLattice:
         except np.linalg.LinAlgError as exc:
             raise NumericalError(self.steps, t, f"singular influence matrix ({exc})") from None
         # loads: velocity at the bound segments' midpoints due to everything
-        n = self._segments(self.ring, gamma, 0)
+        n = self._segments(self.ring, gamma, self.shed_line, 0)
         loads.segment_midpoints(self.ring, self.ring_d, self.mid, self.mid_d)
         self._velocity(self.mid, self.mid.shape[1], n, self.u_mid)
         fp = np.zeros((3, npan))
@@ -195,7 +201,7 @@ class VortexLattice:
             moment = moment - _MIRROR * moment
         if not (np.all(np.isfinite(gamma)) and np.all(np.isfinite(fp))):
             raise NumericalError(self.steps, t, "non-finite circulation or load")
-        return AeroLoads(gamma, fp, mp, force, moment, self.ring.copy())
+        return AeroLoads(gamma, fp, mp, force, moment, self.ring.copy(), self.shed_line.copy())
 
     def advance(self, result: AeroLoads) -> None:
         """Commit an evaluated step: circulation history, shedding, roll-up, convection."""
@@ -205,28 +211,26 @@ class VortexLattice:
         self.steps += 1
         self.last = result
         if n_step % cfg.shed_every == 0:
-            if n_step > 0:
-                self._shed(result)
+            self._shed(result)
             if cfg.free_wake:
-                n = self._segments(result.ring, result.gamma, 0)
-                npts = self.n_lines * (ns + 1)
+                n = self._segments(result.ring, result.gamma, result.shed_line, 0)
+                npts = self.n_rows * (ns + 1)
                 flat = self.wake_lines.reshape(3, -1)
                 self._velocity(flat, npts, n, self.u_wake)
                 if not np.all(np.isfinite(self.u_wake[:, :npts])):
                     raise NumericalError(n_step, n_step * cfg.dt, "non-finite wake velocity")
                 wake.displace(flat, npts, self.u_wake, cfg.shed_every * cfg.dt, np.zeros(3))
         flat = self.wake_lines.reshape(3, -1)
-        wake.displace(flat, self.n_lines * (ns + 1), self.u_wake, 0.0, self.v_inf * cfg.dt)
+        wake.displace(flat, self.n_rows * (ns + 1), self.u_wake, 0.0, self.v_inf * cfg.dt)
 
     def _shed(self, result: AeroLoads) -> None:
-        """Freeze the nascent row: the trailing edge becomes wake line 0, the row between it
-        and the old last shed line takes the trailing-edge circulation; the oldest row goes
-        when the capacity is reached."""
+        """The shed line becomes material wake line 0 and a new row, carrying the current TE
+        circulation, starts in front of it; the oldest row goes at the capacity."""
         nc, ns = self.nc, self.ns
         keep = min(self.n_rows, self.cap - 1)
-        self.wake_lines[:, 1:keep + 2] = self.wake_lines[:, 0:keep + 1]  # numpy copes with the overlap
+        self.wake_lines[:, 1:keep + 1] = self.wake_lines[:, 0:keep]  # numpy copes with the overlap
         self.wake_gamma[1:keep + 1] = self.wake_gamma[0:keep]
-        self.wake_lines[:, 0, :] = result.ring[:, nc, :]
+        self.wake_lines[:, 0, :] = result.shed_line
         self.wake_gamma[0] = result.gamma[(nc - 1) * ns:]
         self.n_rows = keep + 1
 
@@ -240,7 +244,7 @@ class VortexLattice:
         out = np.zeros_like(pts)
         if result is None:
             return out
-        n = self._segments(result.ring, result.gamma, 0)
+        n = self._segments(result.ring, result.gamma, result.shed_line, 0)
         self._velocity(pts, pts.shape[1], n, out)
         return out
 
@@ -250,10 +254,13 @@ class VortexLattice:
         Kelvin's theorem for a start from rest: bound + free = 0."""
         result = result or self.last
         nc, ns = self.nc, self.ns
-        self._segments(result.ring, result.gamma, 0)
+        self._segments(result.ring, result.gamma, result.shed_line, 0)
         sp = self.seg_g[: (nc + 1 + self.n_rows + 1) * ns].reshape(-1, ns)
         return sp[:nc].sum(axis=0), sp[nc:].sum(axis=0)
 
     def wake_geometry(self) -> tuple[np.ndarray, np.ndarray]:
-        """(lines (3, n_rows+1, ns+1) m, newest first; strengths (n_rows, ns) m^2/s)."""
-        return (self.wake_lines[:, : self.n_lines].copy(), self.wake_gamma[: self.n_rows].copy())
+        """(lines (3, n_rows+1, ns+1) m: the last committed shed line, then the material lines,
+        newest first; strengths (n_rows, ns) m^2/s, row k between lines k and k+1)."""
+        first = (self.last.shed_line if self.last is not None else self.wake_lines[:, 0])[:, None]
+        lines = np.concatenate([first, self.wake_lines[:, : self.n_rows]], axis=1)
+        return lines, self.wake_gamma[: self.n_rows].copy()

@@ -37,6 +37,7 @@ class WingScene:
     shed_every: int
     wake_rows: int | None     # None: keep every row
     core_radius: float        # m
+    shed_offset: float        # fraction of an interval's travel (aero.AeroConfig)
     arch: str                 # "cpu" | "gpu"
     raw: dict                 # the scene as read, for the copy in the output folder
 
@@ -219,8 +220,8 @@ def parse(data: dict, file: str = "<scene>") -> WingScene:
     if duration < dt:
         r.fail("time.duration", f"expected at least one step (duration >= dt = {dt})")
 
-    wk = r.section(data, "wake", {"free", "shed_every", "rows", "periods", "core_radius"},
-                   required=False)
+    wk = r.section(data, "wake", {"free", "shed_every", "rows", "periods", "core_radius",
+                                  "shed_offset"}, required=False)
     free = r.boolean(wk, "wake.free", True)
     shed_every = r.num(wk, "wake.shed_every", default=1, lo=1, integer=True)
     if "rows" in wk and "periods" in wk:
@@ -234,8 +235,9 @@ def parse(data: dict, file: str = "<scene>") -> WingScene:
             r.fail("wake.periods", f"needs a periodic motion (heave, pitch or flap), not {mkind}")
         rows = max(1, int(round(periods * motion.period / (shed_every * dt))))
     core = r.num(wk, "wake.core_radius", default=0.01 * c, lo=0.0, lo_open=True)
+    offset = r.num(wk, "wake.shed_offset", default=0.25, lo=0.0, lo_open=True, hi=1.0)
 
     return WingScene(name=name, file=file, density=rho, speed=speed, planform=planform, nc=nc,
                      ns=ns, spacing=spacing, symmetric=symmetric, motion=motion, dt=dt,
                      duration=duration, free_wake=free, shed_every=shed_every, wake_rows=rows,
-                     core_radius=core, arch=arch, raw=data)
+                     core_radius=core, shed_offset=offset, arch=arch, raw=data)

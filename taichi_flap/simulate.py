@@ -42,9 +42,9 @@ def build(scene: WingScene) -> tuple[aero.VortexLattice, np.ndarray]:
         nc=scene.nc, ns=scene.ns, rho=scene.density, v_inf=(scene.speed, 0.0, 0.0),
         dt=scene.dt, core_radius=scene.core_radius, symmetric=scene.symmetric,
         shed_every=scene.shed_every, free_wake=scene.free_wake,
-        wake_rows=min(scene.wake_rows or n_shed, n_shed), span_fraction=tuple(frac))
-    X0, _ = scene.motion.place(X_W, 0.0)
-    return aero.VortexLattice(cfg, X0), X_W
+        wake_rows=min(scene.wake_rows or n_shed, n_shed), span_fraction=tuple(frac),
+        shed_offset=scene.shed_offset)
+    return aero.VortexLattice(cfg), X_W
 
 
 def reference(scene: WingScene) -> tuple[float, float, float]:

@@ -1,0 +1,262 @@
+"""Checks of the straight-segment Biot-Savart kernel (kernels/biot_savart.py) against closed
+forms: the finite segment, the square ring, the far-field dipole, the Vatistas core, the
+absence of singular evaluations, the image system and the target count."""
+import numpy as np
+import pytest
+
+from taichi_flap import runtime
+
+runtime.ensure()
+
+from taichi_flap.kernels.biot_savart import velocity_at_points  # noqa: E402
+
+TINY_CORE = 1e-40  # rc^4: effectively singular for all distances used here
+
+
+def induced(pts, seg_a, seg_b, seg_g, rc4=TINY_CORE, symmetric=0):
+    """Velocity (3, n) at pts (3, n) of the segments (3, m), (3, m), (m,) via the kernel."""
+    pts = np.ascontiguousarray(pts, dtype=np.float64)
+    seg_a = np.ascontiguousarray(np.reshape(seg_a, (3, -1)), dtype=np.float64)
+    seg_b = np.ascontiguousarray(np.reshape(seg_b, (3, -1)), dtype=np.float64)
+    seg_g = np.ascontiguousarray(np.atleast_1d(seg_g), dtype=np.float64)
+    out = np.zeros_like(pts)
+    velocity_at_points(pts, pts.shape[1], seg_a, seg_b, seg_g, seg_g.shape[0], float(rc4),
+                       int(symmetric), out)
+    return out
+
+
+def closed_form_segment(p, a, b, g):
+    """Singular velocity of segment a -> b at p in the angle form
+    v = G/(4 pi h) (cos t1 - cos t2) e (Katz & Plotkin 2001, eq. 2.72 / 10.115):
+    h the distance of p from the line, t1, t2 the angles between a -> b and the rays from a
+    and b to p, e the unit vector of (b - a) x (p - a) (right-hand rule)."""
+    r0 = b - a
+    r1 = p - a
+    r2 = p - b
+    L = np.linalg.norm(r0)
+    t = r0 / L
+    foot = a + np.dot(r1, t) * t
+    h = np.linalg.norm(p - foot)
+    cos1 = np.dot(t, r1) / np.linalg.norm(r1)
+    cos2 = np.dot(t, r2) / np.linalg.norm(r2)
+    e = np.cross(r0, r1)
+    e /= np.linalg.norm(e)
+    return g / (4.0 * np.pi * h) * (cos1 - cos2) * e
+
+
+def square_ring(a, centre=(0.0, 0.0, 0.0)):
+    """Square ring of side a in the plane z = c_z, traversed counter-clockwise seen from +z
+    (right-hand normal +z): returns seg_a, seg_b (3, 4)."""
+    h = 0.5 * a
+    c = np.asarray(centre, dtype=float)
+    corners = np.array([[-h, -h, 0.0], [h, -h, 0.0], [h, h, 0.0], [-h, h, 0.0]]) + c
+    return corners.T.copy(), np.roll(corners, -1, axis=0).T.copy()
+
+
+def test_single_segment_matches_angle_closed_form():
+    """A straight segment of circulation G induces v = G/(4 pi h)(cos t1 - cos t2) along the
+    right-hand-rule direction at any point off its line (relative error < 1e-12)."""
+    rng = np.random.default_rng(1)
+    a = np.array([0.3, -0.2, 0.1])
+    b = np.array([1.4, 0.7, -0.5])
+    g = 2.7
+    pts = rng.uniform(-2.0, 2.0, size=(3, 25))
+    v = induced(pts, a, b, g)
+    for i in range(pts.shape[1]):
+        ref = closed_form_segment(pts[:, i], a, b, g)
+        assert np.linalg.norm(v[:, i] - ref) < 1e-12 * np.linalg.norm(ref)
+
+
+def test_single_segment_right_hand_rule_direction():
+    """A segment along +x with G > 0 induces +z velocity at a point on +y and -z on -y
+    (right-hand rule: v along dl x r)."""
+    a = np.array([-1.0, 0.0, 0.0])
+    b = np.array([1.0, 0.0, 0.0])
+    pts = np.array([[0.0, 0.0], [0.5, -0.5], [0.0, 0.0]])
+    v = induced(pts, a, b, 1.0)
+    # at the midpoint, h = 0.5, cos t1 = -cos t2 = 2/sqrt(5): |v| = 1/(4 pi 0.5) * 4/sqrt(5)
+    mag = 1.0 / (2.0 * np.pi) * 4.0 / np.sqrt(5.0)
+    np.testing.assert_allclose(v[:, 0], [0.0, 0.0, mag], rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(v[:, 1], [0.0, 0.0, -mag], rtol=1e-13, atol=1e-15)
+
+
+@pytest.mark.parametrize("side", [0.1, 1.0, 3.0])
+def test_square_ring_centre_velocity(side):
+    """At the centre of a square ring of side a, |v| = 2 sqrt(2) G/(pi a), along the
+    right-hand normal of the traversal (four segments, each at h = a/2 with angles 45 and 135
+    degrees in eq. 2.72 of Katz & Plotkin 2001)."""
+    g = 1.3
+    centre = np.array([0.2, -0.4, 0.7])
+    sa, sb = square_ring(side, centre)
+    v = induced(centre[:, None], sa, sb, np.full(4, g))[:, 0]
+    expected = 2.0 * np.sqrt(2.0) * g / (np.pi * side)
+    np.testing.assert_allclose(v, [0.0, 0.0, expected], rtol=1e-13, atol=1e-13 * expected)
+    # reversing the traversal reverses the velocity
+    v_rev = induced(centre[:, None], sb, sa, np.full(4, g))[:, 0]
+    np.testing.assert_allclose(v_rev, [0.0, 0.0, -expected], rtol=1e-13, atol=1e-13 * expected)
+
+
+def dipole_velocity(p, m):
+    """Far field of a vortex ring of moment m = G A n: v = (3 (m.rhat) rhat - m)/(4 pi r^3)
+    (the doublet / magnetic-dipole field of a small closed filament, Saffman 1992 sec. 3.2;
+    Katz & Plotkin 2001 sec. 3.5 for the doublet)."""
+    r = np.linalg.norm(p)
+    rh = p / r
+    return (3.0 * np.dot(m, rh) * rh - m) / (4.0 * np.pi * r ** 3)
+
+
+def test_square_ring_far_field_is_dipole_with_second_order_error():
+    """A small square ring (side a, strength G) seen from distance r has the dipole field of
+    moment G a^2 n: relative error < 1e-3 at r = 100 a, and the error falls as (a/r)^2, i.e.
+    by a factor between 3 and 5 each time r doubles (the quadrupole term of a centred square
+    vanishes; the next one is O((a/r)^2) relative)."""
+    a = 0.01
+    g = 1.7
+    sa, sb = square_ring(a)
+    m = g * a * a * np.array([0.0, 0.0, 1.0])
+    directions = np.array([[0.3, 0.5, 0.8], [1.0, 0.2, 0.1], [-0.4, 0.7, -0.6]])
+    for d in directions:
+        d = d / np.linalg.norm(d)
+        errs = []
+        for k in (100.0, 200.0, 400.0):
+            p = k * a * d
+            v = induced(p[:, None], sa, sb, np.full(4, g))[:, 0]
+            ref = dipole_velocity(p, m)
+            errs.append(np.linalg.norm(v - ref) / np.linalg.norm(ref))
+        assert errs[0] < 1e-3
+        for e0, e1 in zip(errs[:-1], errs[1:]):
+            assert 3.0 < e0 / e1 < 5.0, errs
+
+
+@pytest.mark.parametrize("ratio", [0.1, 1.0, 3.0, 10.0])
+def test_vatistas_core_profile(ratio):
+    """Beside the middle of a long segment (length 1e4 rho), |v| = G/(2 pi rho) F(rho) with the
+    Vatistas n = 2 factor F = rho^2/sqrt(rc^4 + rho^4) (Bagai & Leishman 1993), to 1e-6
+    relative (the finite length changes the 2D value by ~2 (rho/L)^2 = 2e-8)."""
+    rc = 0.02
+    rho = ratio * rc
+    L = 1e4 * rho
+    g = 0.9
+    a = np.array([-0.5 * L, 0.0, 0.0])
+    b = np.array([0.5 * L, 0.0, 0.0])
+    p = np.array([[0.0], [rho], [0.0]])
+    v = induced(p, a, b, g, rc4=rc ** 4)[:, 0]
+    F = rho ** 2 / np.sqrt(rc ** 4 + rho ** 4)
+    expected = g / (2.0 * np.pi * rho) * F
+    assert abs(np.linalg.norm(v) - expected) < 1e-6 * expected
+    # direction: dl = +x, r = +y -> +z
+    assert v[2] > 0.0 and abs(v[0]) < 1e-12 * expected and abs(v[1]) < 1e-12 * expected
+
+
+def test_core_is_invisible_far_from_the_filament():
+    """At rho = 1000 rc the regularised velocity equals the singular closed form to 1e-11
+    relative (F = 1 - rc^4/(2 rho^4) + ... = 1 - 5e-13), at generic points near a segment."""
+    rng = np.random.default_rng(7)
+    a = np.array([0.0, 0.0, 0.0])
+    b = np.array([1.0, 0.5, -0.25])
+    g = 1.1
+    t = b - a
+    t /= np.linalg.norm(t)
+    for _ in range(10):
+        # a point whose distance from the line is exactly rho
+        u = np.cross(t, rng.normal(size=3))
+        u /= np.linalg.norm(u)
+        rho = rng.uniform(0.05, 0.5)
+        rc = rho / 1000.0
+        p = a + rng.uniform(-0.5, 1.5) * (b - a) + rho * u
+        v = induced(p[:, None], a, b, g, rc4=rc ** 4)[:, 0]
+        ref = closed_form_segment(p, a, b, g)
+        assert np.linalg.norm(v - ref) < 1e-11 * np.linalg.norm(ref)
+
+
+@pytest.mark.parametrize("rc4", [0.0, 1e-40, 1e-8])
+def test_no_singular_evaluation(rc4):
+    """The velocity is finite and exactly zero at a point on the filament, at either end
+    point, on the filament's line outside the segment, and for a zero-length segment."""
+    a = np.array([0.25, 0.5, -1.0])
+    b = np.array([2.25, 0.5, -1.0])  # along +x: the cross product is exactly 0 on its line
+    pts = np.array([[1.0, 0.5, -1.0],      # interior point of the filament
+                    [0.25, 0.5, -1.0],     # end point a
+                    [2.25, 0.5, -1.0],     # end point b
+                    [3.0, 0.5, -1.0]]).T   # on the line, beyond b
+    v = induced(pts, a, b, 3.0, rc4=rc4)
+    assert np.all(np.isfinite(v))
+    assert np.all(v == 0.0)
+    # zero-length segment: nothing induced anywhere, including at its own location
+    c = np.array([0.3, -0.7, 0.2])
+    pts2 = np.array([[0.3, -0.7, 0.2], [1.0, 2.0, 3.0], [0.3001, -0.7, 0.2]]).T
+    v2 = induced(pts2, c, c.copy(), 3.0, rc4=rc4)
+    assert np.all(np.isfinite(v2))
+    assert np.all(v2 == 0.0)
+
+
+def test_point_on_oblique_filament_is_finite_and_negligible():
+    """With a core (rc > 0), a point on an oblique filament (where the cross product is only
+    round-off) gets a finite velocity far below the core's peak G/(4 pi rc) (it vanishes
+    linearly in rho on the filament)."""
+    a = np.array([0.1, 0.2, 0.3])
+    b = np.array([1.3, -0.7, 0.9])
+    rc = 1e-3
+    pts = np.stack([a + s * (b - a) for s in (0.1, 0.37, 0.5, 0.93)], axis=1)
+    v = induced(pts, a, b, 1.0, rc4=rc ** 4)
+    assert np.all(np.isfinite(v))
+    assert np.max(np.abs(v)) < 1e-9 / (4.0 * np.pi * rc)
+
+
+def test_image_system_is_the_mirrored_segment_with_opposite_strength():
+    """symmetric = 1 gives the velocity of the segments plus their images in y = 0,
+    (a, b, G) -> (Ma, Mb, -G) with M = diag(1, -1, 1), summed explicitly with symmetric = 0,
+    to 1e-13 relative."""
+    rng = np.random.default_rng(3)
+    n_seg = 6
+    sa = rng.uniform(-1.0, 1.0, size=(3, n_seg))
+    sb = sa + rng.uniform(-0.5, 0.5, size=(3, n_seg))
+    sg = rng.uniform(-2.0, 2.0, size=n_seg)
+    pts = rng.uniform(-1.5, 1.5, size=(3, 20))
+    rc4 = 1e-6
+    M = np.array([1.0, -1.0, 1.0])[:, None]
+    v_sym = induced(pts, sa, sb, sg, rc4=rc4, symmetric=1)
+    v_expl = induced(pts, np.hstack([sa, M * sa]), np.hstack([sb, M * sb]),
+                     np.concatenate([sg, -sg]), rc4=rc4, symmetric=0)
+    scale = np.linalg.norm(v_expl, axis=0)
+    assert np.all(np.linalg.norm(v_sym - v_expl, axis=0) <= 1e-13 * scale)
+    # and the image really contributes (the test is not vacuous)
+    v_half = induced(pts, sa, sb, sg, rc4=rc4, symmetric=0)
+    assert np.all(np.linalg.norm(v_sym - v_half, axis=0) > 1e-3 * scale)
+
+
+def test_symmetric_velocity_has_no_normal_component_on_the_plane():
+    """With the image system, the flow through the symmetry plane vanishes: v_y = 0 at every
+    point with y = 0 (mirror symmetry of the segment + image system)."""
+    rng = np.random.default_rng(5)
+    sa = rng.uniform(0.1, 1.0, size=(3, 5))
+    sb = sa + rng.uniform(-0.3, 0.3, size=(3, 5))
+    sg = rng.uniform(-1.0, 1.0, size=5)
+    pts = rng.uniform(-1.0, 1.0, size=(3, 12))
+    pts[1] = 0.0
+    v = induced(pts, sa, sb, sg, rc4=1e-8, symmetric=1)
+    assert np.all(np.abs(v[1]) <= 1e-14 * np.linalg.norm(v, axis=0))
+
+
+def test_only_n_pts_targets_and_n_seg_segments_are_used():
+    """Entries of out beyond n_pts are left untouched, and segments beyond n_seg are ignored
+    (the first n_pts entries equal a square ring's centre value 2 sqrt(2) G/(pi a))."""
+    side, g = 1.0, 1.0
+    sa, sb = square_ring(side)
+    # two extra, strong segments beyond n_seg that must not contribute
+    sa = np.hstack([sa, [[0.0, 1.0], [0.0, 0.0], [0.1, 0.2]]])
+    sb = np.hstack([sb, [[1.0, 2.0], [0.0, 0.0], [0.1, 0.2]]])
+    sg = np.concatenate([np.full(4, g), [1e6, -1e6]])
+    n_pts, cap = 3, 7
+    pts = np.zeros((3, cap))
+    pts[0, n_pts:] = np.nan  # never read
+    sentinel = -12345.678
+    out = np.full((3, cap), sentinel)
+    for sym in (0, 1):
+        out[:] = sentinel
+        velocity_at_points(pts, n_pts, sa, sb, sg, 4, 1e-40, sym, out)
+        assert np.all(out[:, n_pts:] == sentinel)
+        if sym == 0:
+            expected = 2.0 * np.sqrt(2.0) * g / (np.pi * side)
+            np.testing.assert_allclose(out[2, :n_pts], expected, rtol=1e-13)
+            np.testing.assert_allclose(out[:2, :n_pts], 0.0, atol=1e-13)
