@@ -1,0 +1,158 @@
+"""The command line (taichi_flap/cli.py): outputs, bad input (exit 2, one line naming file and
+key), numerical failure (exit 1 naming the step, partial results written)."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import ROOT, SCENES
+from taichi_flap import cli
+
+GOOD = {
+    "name": "cli-test", "model": "wing", "fluid": {"density": 1.0, "speed": 1.0},
+    "wing": {"planform": {"kind": "rectangle", "aspect_ratio": 4.0, "chord": 1.0},
+             "panels": {"chordwise": 2, "spanwise": 4}, "symmetric": True},
+    "motion": {"kind": "heave", "amplitude": 0.05, "reduced_frequency": 0.5},
+    "time": {"dt": 0.2, "duration": 7.0},
+    "wake": {"free": True, "shed_every": 1},
+}
+
+
+def write(tmp_path, data, name="scene.yaml"):
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(data) if isinstance(data, dict) else data)
+    return p
+
+
+def with_key(path, value):
+    d = json.loads(json.dumps(GOOD))
+    node = d
+    for k in path[:-1]:
+        node = node[k]
+    if value is _DELETE:
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    return d
+
+
+_DELETE = object()
+
+
+def test_run_writes_summary_timeseries_and_scene_copy(tmp_path, capsys):
+    p = write(tmp_path, GOOD)
+    out = tmp_path / "out"
+    assert cli.main(["run", str(p), "-o", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    tb = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
+    header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert header[:6] == ["step", "t", "CL", "CD", "CY", "Cm"]
+    assert tb.shape[0] == s["steps"] == 36
+    assert s["mesh"]["panels_solved"] == 8 and s["settings"]["dt"] == 0.2
+    assert s["final"]["CL"] == pytest.approx(tb[-1, 2])
+    # periodic motion: last-period means and the first harmonic of CL
+    assert {"last_period_mean", "CL_amplitude", "CL_phase_deg"} <= set(s)
+    assert yaml.safe_load((out / "scene.yaml").read_text()) == GOOD
+    assert not list(out.glob(".*"))               # no temporary files left behind
+
+
+def test_default_output_folder_is_runs_slash_name(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    p = write(tmp_path, with_key(["time", "duration"], 0.4))
+    assert cli.main(["run", str(p), "--quiet"]) == 0
+    assert (tmp_path / "runs" / "cli-test" / "summary.json").exists()
+
+
+@pytest.mark.parametrize("path,value,key,expected", [
+    (["wing", "planform", "chord"], 0.0, "wing.planform.chord", "> 0"),
+    (["wing", "planform", "chord"], -1.0, "wing.planform.chord", "> 0"),
+    (["wing", "panels", "chordwise"], 0, "wing.panels.chordwise", ">= 1"),
+    (["wing", "panels", "spanwise"], 2.5, "wing.panels.spanwise", "integer"),
+    (["time", "dt"], 0.0, "time.dt", "> 0"),
+    (["time", "dt"], "fast", "time.dt", "number"),
+    (["wake", "shed_every"], 0, "wake.shed_every", ">= 1"),
+    (["wake", "colour"], "red", "wake.colour", "unknown key"),
+    (["motion", "kind"], "wobble", "motion.kind", "one of"),
+    (["motion", "amplitude"], _DELETE, "motion.amplitude", "missing"),
+    (["fluid", "speed"], -2.0, "fluid.speed", "> 0"),
+    (["wing", "symmetric"], "yes", "wing.symmetric", "true or false"),
+    (["motion", "frequency"], 2.0, "motion.frequency", "unknown key"),
+])
+def test_bad_values_exit_2_with_one_line_naming_file_and_key(tmp_path, capsys, path, value,
+                                                             key, expected):
+    p = write(tmp_path, with_key(path, value))
+    assert cli.main(["run", str(p), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert str(p) in err and key in err and expected in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_missing_file_and_yaml_syntax_error(tmp_path, capsys):
+    assert cli.main(["run", str(tmp_path / "nope.yaml")]) == 2
+    assert "nope.yaml" in capsys.readouterr().err
+    p = write(tmp_path, "name: x\nwing: [1, 2\n", "broken.yaml")
+    assert cli.main(["run", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert "broken.yaml" in err and "YAML syntax error at line" in err
+
+
+def test_bad_outline_names_the_planform(tmp_path, capsys):
+    d = with_key(["wing", "planform"], {"kind": "outline", "leading_edge": [[0, 0], [1, 0]],
+                                        "trailing_edge": [[0, 1], [1, -0.1]]})
+    assert cli.main(["run", str(write(tmp_path, d))]) == 2
+    err = capsys.readouterr().err
+    assert "wing.planform" in err and "chord" in err
+
+
+def test_no_traceback_from_the_module_entry_point(tmp_path):
+    """`python -m taichi_flap run` on a bad file: exit 2, one line on stderr, no traceback."""
+    p = write(tmp_path, with_key(["time", "dt"], -1.0))
+    r = subprocess.run([sys.executable, "-m", "taichi_flap", "run", str(p)], cwd=ROOT,
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr and "time.dt" in r.stderr
+
+
+def test_numerical_failure_names_the_step_and_keeps_what_was_computed(tmp_path, capsys,
+                                                                      monkeypatch):
+    """A non-finite circulation at step 5 stops the run with exit 1 and a message naming step
+    5; the 5 steps before it are in timeseries.csv and summary.json records the error."""
+    import taichi_flap.aero as aero_mod
+
+    real_solve = np.linalg.solve
+    calls = {"n": 0}
+
+    def failing_solve(A, b):
+        calls["n"] += 1
+        x = real_solve(A, b)
+        return x * np.nan if calls["n"] == 6 else x
+
+    monkeypatch.setattr(aero_mod.np.linalg, "solve", failing_solve)
+    out = tmp_path / "out"
+    assert cli.main(["run", str(write(tmp_path, GOOD)), "-o", str(out), "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert "step 5" in err and len(err.strip().splitlines()) == 1
+    tb = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
+    assert tb.shape[0] == 5 and np.all(np.isfinite(tb))
+    assert "step 5" in json.loads((out / "summary.json").read_text())["error"]
+
+
+def test_the_katz_plotkin_scene_runs_exactly_as_written(tmp_path):
+    """The issue's AR 8 scene, unchanged, through the command line."""
+    out = tmp_path / "kp"
+    assert cli.main(["run", str(SCENES / "validation" / "impulsive_ar8.yaml"), "-o", str(out),
+                     "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["steps"] == 161 and s["name"] == "impulsive-ar8"
+    assert s["final"]["CL"] == pytest.approx(0.4034, rel=0.03)   # K&P Program 16, Ut/c = 9.94
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (SCENES / "validation").glob("*.yaml")))
+def test_every_validation_scene_parses(name):
+    from taichi_flap import scene
+    sc = scene.load(SCENES / "validation" / name)
+    assert sc.steps >= 1

@@ -1,0 +1,429 @@
+"""Benchmark of the Biot-Savart kernel and of one time step of the AR 8 impulsive case.
+
+Run from the repository root:
+
+    python tools/bench.py            # full run, about 2 minutes on 2 cores
+    python tools/bench.py --quick    # small sizes, about 20 s
+
+What it measures
+----------------
+1. Biot-Savart throughput, in segment evaluations per second: one evaluation is one
+   (target point, segment) pair of the regularised Vatistas n = 2 segment formula of
+   ``taichi_flap.kernels.biot_savart`` (an image pair with symmetric = 1 counts as two).
+   N random targets in the cube [-1, 1]^3 and M random short segments (length about 0.05 * sqrt(3)),
+   random circulations, r_c^4 = 1e-12, float64, Taichi CPU with all cores. Every kernel is
+   run once first (compilation excluded) and the best of several repeats is reported.
+
+   (a)  our kernel ``velocity_at_points``, symmetric = 0, component-major (3, n) ndarrays;
+   (b)  a local kernel over Taichi fields, one 1-D field per component (x, y, z apart);
+   (c)  a local kernel over (n, 3) ndarrays (row-major points);
+   (a') our kernel with symmetric = 1;
+   and a plain vectorised NumPy implementation of the same formula (one thread, targets in
+   chunks so that its temporaries stay at a few MB). (b) and (c) call the same
+   ``segment_velocity`` Taichi function as (a), so they differ from it in memory layout only.
+   The column "vs (a)" is each rate divided by the rate of (a) measured in the same run;
+   above 1 is faster than (a). The agreement lines give max_i |v_i - v_ref,i| / |v_ref,i|
+   (pointwise) and max_i |v_i - v_ref,i| / max_i |v_ref,i| (normwise) against the NumPy
+   result (against (a) for (b) and (c)); for float64 they should be near 1e-12 or smaller.
+   The project's target for (a) is >= 1.0e9 evaluations/s on a 2-core machine; the output
+   prints the fraction of it reached. Nothing here passes or fails on a time.
+
+2. Seconds per time step of scenes/validation/impulsive_ar8.yaml (4 x 13 panels per
+   semispan, symmetric) with a wake of 400 shed rows (100 with --quick): the scene is run
+   from the start, with its own free wake, until the lattice holds that many rows, then
+   some further steps are timed with the wake capacity held at that size (wake: {rows: R},
+   so every new row drops the oldest). A step is ``motion.place`` + ``VortexLattice.evaluate``
+   (influence matrix, solve, loads) + ``VortexLattice.advance`` (shedding, free-wake roll-up,
+   convection); the table splits it. The same is repeated with a prescribed wake
+   (wake: {free: false}), where advance has no roll-up. "BS evals" is the number of
+   segment evaluations the step asks of the Biot-Savart kernel, and "BS rate" that number
+   over the time of the part, which shows how far each part is bound by the kernel.
+
+The machine the numbers come from is printed at the top. Timings on a shared machine vary
+from run to run by several per cent; compare numbers from the same run (the ratios) rather
+than across runs.
+"""
+
+import argparse
+import math
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = ROOT / "scenes" / "validation" / "impulsive_ar8.yaml"
+
+from taichi_flap import runtime  # noqa: E402
+
+runtime.ensure()  # the only ti.init: CPU, float64, all cores
+
+import taichi as ti  # noqa: E402
+
+from taichi_flap import scene as scene_mod  # noqa: E402
+from taichi_flap import simulate  # noqa: E402
+from taichi_flap.kernels import lattice  # noqa: E402
+from taichi_flap.kernels.biot_savart import (  # noqa: E402
+    FOUR_PI_INV, segment_velocity, velocity_at_points)
+
+TARGET = 1.0e9  # evaluations/s on a 2-core machine (project brief)
+RC4 = 1.0e-12
+
+
+# ---------------------------------------------------------------------- layout variants
+@ti.kernel
+def _velocity_fields(px: ti.template(), py: ti.template(), pz: ti.template(),
+                     ax: ti.template(), ay: ti.template(), az: ti.template(),
+                     bx: ti.template(), by: ti.template(), bz: ti.template(),
+                     g: ti.template(), n_pts: ti.i32, n_seg: ti.i32, rc4: ti.f64,
+                     ox: ti.template(), oy: ti.template(), oz: ti.template()):
+    """(b): the non-symmetric loop of velocity_at_points over 1-D Taichi fields."""
+    for i in range(n_pts):
+        x = px[i]
+        y = py[i]
+        z = pz[i]
+        sx = 0.0
+        sy = 0.0
+        sz = 0.0
+        for j in range(n_seg):
+            vx, vy, vz = segment_velocity(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j],
+                                          g[j], rc4)
+            sx += vx
+            sy += vy
+            sz += vz
+        ox[i] = sx * FOUR_PI_INV
+        oy[i] = sy * FOUR_PI_INV
+        oz[i] = sz * FOUR_PI_INV
+
+
+@ti.kernel
+def _velocity_rows(pts: ti.types.ndarray(dtype=ti.f64, ndim=2), n_pts: ti.i32,
+                   seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
+                   seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
+                   seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1), n_seg: ti.i32, rc4: ti.f64,
+                   out: ti.types.ndarray(dtype=ti.f64, ndim=2)):
+    """(c): the non-symmetric loop of velocity_at_points over (n, 3) ndarrays."""
+    for i in range(n_pts):
+        x = pts[i, 0]
+        y = pts[i, 1]
+        z = pts[i, 2]
+        sx = 0.0
+        sy = 0.0
+        sz = 0.0
+        for j in range(n_seg):
+            vx, vy, vz = segment_velocity(x, y, z, seg_a[j, 0], seg_a[j, 1], seg_a[j, 2],
+                                          seg_b[j, 0], seg_b[j, 1], seg_b[j, 2], seg_g[j], rc4)
+            sx += vx
+            sy += vy
+            sz += vz
+        out[i, 0] = sx * FOUR_PI_INV
+        out[i, 1] = sy * FOUR_PI_INV
+        out[i, 2] = sz * FOUR_PI_INV
+
+
+# ---------------------------------------------------------------------- NumPy reference
+def numpy_velocity(pts, seg_a, seg_b, seg_g, rc4, chunk_elems=1 << 17):
+    """The formula of the biot_savart docstring, vectorised over (target, segment) pairs,
+    targets in chunks of about chunk_elems pairs. pts (3, n), seg_a/seg_b (3, m), seg_g (m,)."""
+    n, m = pts.shape[1], seg_a.shape[1]
+    out = np.empty((3, n))
+    ax, ay, az = (seg_a[k][None, :] for k in range(3))
+    bx, by, bz = (seg_b[k][None, :] for k in range(3))
+    l0 = seg_b - seg_a
+    l2 = (l0 * l0).sum(axis=0)[None, :]
+    rl4 = rc4 * l2 * l2
+    g = seg_g[None, :]
+    nb = max(1, chunk_elems // max(m, 1))
+    for i0 in range(0, n, nb):
+        p = pts[:, i0:i0 + nb]
+        px, py, pz = (p[k][:, None] for k in range(3))
+        r1x, r1y, r1z = px - ax, py - ay, pz - az
+        r2x, r2y, r2z = px - bx, py - by, pz - bz
+        cx = r1y * r2z - r1z * r2y
+        cy = r1z * r2x - r1x * r2z
+        cz = r1x * r2y - r1y * r2x
+        c2 = cx * cx + cy * cy + cz * cz
+        n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+        n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+        d = r1x * r2x + r1y * r2y + r1z * r2z
+        n12 = n1 * n2
+        k = g * (n1 + n2) * (n12 - d) / (n12 * np.sqrt(rl4 + c2 * c2) + 1e-200)
+        out[0, i0:i0 + nb] = (k * cx).sum(axis=1)
+        out[1, i0:i0 + nb] = (k * cy).sum(axis=1)
+        out[2, i0:i0 + nb] = (k * cz).sum(axis=1)
+    return out * FOUR_PI_INV
+
+
+def numpy_velocity_symmetric(pts, seg_a, seg_b, seg_g, rc4):
+    """With the image system in y = 0: v(p) + M v(Mp), M = diag(1, -1, 1)."""
+    M = np.array([1.0, -1.0, 1.0])[:, None]
+    return (numpy_velocity(pts, seg_a, seg_b, seg_g, rc4)
+            + M * numpy_velocity(M * pts, seg_a, seg_b, seg_g, rc4))
+
+
+def rel_diff(v, ref):
+    """(pointwise, normwise) max relative difference of (3, n) velocity arrays."""
+    dv = np.linalg.norm(v - ref, axis=0)
+    nr = np.linalg.norm(ref, axis=0)
+    return float(np.max(dv / np.maximum(nr, 1e-300))), float(dv.max() / nr.max())
+
+
+# ---------------------------------------------------------------------- timing helpers
+def best_of(fn, repeats):
+    """Best wall time of fn() over repeats calls (fn is assumed warmed up)."""
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        ti.sync()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def fmt_rate(x):
+    return f"{x:.3e}"
+
+
+def rule(title):
+    print()
+    print(title)
+    print("-" * len(title))
+
+
+# ---------------------------------------------------------------------- section 1
+def bench_biot_savart(n, m, repeats, np_repeats, sym_check):
+    rng = np.random.default_rng(12345)
+    pts = rng.uniform(-1.0, 1.0, (3, n))
+    seg_a = rng.uniform(-1.0, 1.0, (3, m))
+    seg_b = seg_a + 0.05 * rng.uniform(-1.0, 1.0, (3, m))
+    seg_g = rng.normal(size=m)
+    evals = float(n) * float(m)
+
+    # (a) our kernel, component-major
+    out_a = np.zeros((3, n))
+    run_a = lambda: velocity_at_points(pts, n, seg_a, seg_b, seg_g, m, RC4, 0, out_a)  # noqa: E731
+    out_s = np.zeros((3, n))
+    run_s = lambda: velocity_at_points(pts, n, seg_a, seg_b, seg_g, m, RC4, 1, out_s)  # noqa: E731
+
+    # (b) Taichi fields, one 1-D field per component
+    f_p = [ti.field(ti.f64, shape=n) for _ in range(3)]
+    f_a = [ti.field(ti.f64, shape=m) for _ in range(3)]
+    f_b = [ti.field(ti.f64, shape=m) for _ in range(3)]
+    f_g = ti.field(ti.f64, shape=m)
+    f_o = [ti.field(ti.f64, shape=n) for _ in range(3)]
+    for k in range(3):
+        f_p[k].from_numpy(np.ascontiguousarray(pts[k]))
+        f_a[k].from_numpy(np.ascontiguousarray(seg_a[k]))
+        f_b[k].from_numpy(np.ascontiguousarray(seg_b[k]))
+    f_g.from_numpy(seg_g)
+    run_b = lambda: _velocity_fields(*f_p, *f_a, *f_b, f_g, n, m, RC4, *f_o)  # noqa: E731
+
+    # (c) (n, 3) ndarrays
+    pts_r = np.ascontiguousarray(pts.T)
+    a_r = np.ascontiguousarray(seg_a.T)
+    b_r = np.ascontiguousarray(seg_b.T)
+    out_c = np.zeros((n, 3))
+    run_c = lambda: _velocity_rows(pts_r, n, a_r, b_r, seg_g, m, RC4, out_c)  # noqa: E731
+
+    # warm-up: compile every kernel once
+    t0 = time.perf_counter()
+    for fn in (run_a, run_s, run_b, run_c):
+        fn()
+    ti.sync()
+    t_warm = time.perf_counter() - t0
+
+    # interleave the repeats so that drifting machine load hits every variant alike
+    best = {"a": math.inf, "s": math.inf, "b": math.inf, "c": math.inf}
+    fns = {"a": run_a, "s": run_s, "b": run_b, "c": run_c}
+    for _ in range(repeats):
+        for key, fn in fns.items():
+            best[key] = min(best[key], best_of(fn, 1))
+
+    ref = numpy_velocity(pts, seg_a, seg_b, seg_g, RC4)  # also the NumPy warm-up
+    t_np = best_of(lambda: numpy_velocity(pts, seg_a, seg_b, seg_g, RC4), np_repeats)
+
+    out_b = np.stack([f.to_numpy() for f in f_o])
+    diff_a = rel_diff(out_a, ref)
+    diff_b = rel_diff(out_b, out_a)
+    diff_c = rel_diff(out_c.T, out_a)
+    ns_chk = min(n, sym_check)
+    ref_s = numpy_velocity_symmetric(pts[:, :ns_chk], seg_a, seg_b, seg_g, RC4)
+    diff_s = rel_diff(out_s[:, :ns_chk], ref_s)
+
+    r_a = evals / best["a"]
+    r_b = evals / best["b"]
+    r_c = evals / best["c"]
+    r_s = 2.0 * evals / best["s"]
+    r_np = evals / t_np
+    chunk = max(1, (1 << 17) // m)
+
+    rule(f"1. Biot-Savart throughput: N x M = {n} x {m} targets x segments, float64, "
+         f"r_c^4 = {RC4:g}")
+    print(f"Taichi CPU, {os.cpu_count()} threads; best of {repeats} repeats (NumPy: best of "
+          f"{np_repeats}) after a warm-up run; compilation + warm-up took {t_warm:.2f} s")
+    print()
+    hdr = f"{'variant':<52} {'best s':>9} {'evals/s':>10} {'vs (a)':>7}"
+    print(hdr)
+    print("-" * len(hdr))
+    rows = [
+        ("(a)  velocity_at_points, (3, n) ndarrays, sym=0", best["a"], r_a),
+        ("(b)  local kernel, 1-D fields per component", best["b"], r_b),
+        ("(c)  local kernel, (n, 3) ndarrays", best["c"], r_c),
+        ("(a') velocity_at_points, sym=1 (2 evals/pair)", best["s"], r_s),
+        (f"NumPy vectorised, 1 thread, {chunk} targets/chunk", t_np, r_np),
+    ]
+    for name, t, r in rows:
+        print(f"{name:<52} {t:>9.4f} {fmt_rate(r):>10} {r / r_a:>7.3f}")
+    print()
+    print(f"ratio (a) / NumPy, same run:                 {r_a / r_np:.1f}")
+    print(f"target for (a): >= {TARGET:.1e} evaluations/s on a 2-core machine; "
+          f"this run: {fmt_rate(r_a)} = {r_a / TARGET:.2f} of the target "
+          f"({os.cpu_count()} cores here)")
+    print()
+    print(f"{'agreement':<44} {'pointwise':>10} {'normwise':>10}")
+    for name, (pw, nw) in (("(a)  vs NumPy", diff_a), ("(b)  vs (a)", diff_b),
+                           ("(c)  vs (a)", diff_c),
+                           (f"(a') vs NumPy with images, first {ns_chk} targets", diff_s)):
+        print(f"{name:<44} {pw:>10.2e} {nw:>10.2e}")
+    return dict(r_a=r_a, r_b=r_b, r_c=r_c, r_s=r_s, r_np=r_np, diff_a=diff_a, diff_s=diff_s,
+                diff_b=diff_b, diff_c=diff_c, n=n, m=m)
+
+
+# ---------------------------------------------------------------------- section 2
+def step_evals(vl):
+    """Biot-Savart evaluations asked by evaluate and by advance at the current wake size."""
+    nc, ns, R = vl.nc, vl.ns, vl.n_rows
+    f = 2 if vl.sym else 1
+    npan = nc * ns
+    nmid = vl.mid.shape[1]
+    ev = f * (npan * lattice.segment_count(R, ns) * (R > 0)
+              + nmid * lattice.segment_count(nc + 1 + R, ns))
+    adv = f * (R * (ns + 1) * lattice.segment_count(nc + 1 + R, ns)) if vl.cfg.free_wake else 0
+    return ev, adv
+
+
+def bench_step(free, rows, n_timed):
+    base = scene_mod.load(SCENE)
+    dt = base.dt
+    sc = scene_mod.load(SCENE, {"time": {"duration": (rows + n_timed + 2) * dt},
+                                "wake": {"free": free, "rows": rows}})
+    vl, X_W = simulate.build(sc)
+    assert vl.cap == rows, (vl.cap, rows)
+    motion = sc.motion
+    n = 0
+    t0 = time.perf_counter()
+    while vl.n_rows < rows:
+        X, Xd = motion.place(X_W, n * dt)
+        vl.advance(vl.evaluate(X, Xd))
+        n += 1
+    ti.sync()
+    t_ramp = time.perf_counter() - t0
+    n_ramp = n
+    t_place, t_eval, t_adv = [], [], []
+    for _ in range(n_timed):
+        ta = time.perf_counter()
+        X, Xd = motion.place(X_W, n * dt)
+        tb = time.perf_counter()
+        res = vl.evaluate(X, Xd)
+        ti.sync()
+        tc = time.perf_counter()
+        vl.advance(res)
+        ti.sync()
+        td = time.perf_counter()
+        t_place.append(tb - ta)
+        t_eval.append(tc - tb)
+        t_adv.append(td - tc)
+        n += 1
+        assert vl.n_rows == rows
+    ev, adv = step_evals(vl)
+    tot = np.array(t_place) + np.array(t_eval) + np.array(t_adv)
+    return dict(free=free, rows=rows, n_timed=n_timed, n_ramp=n_ramp, t_ramp=t_ramp,
+                place=float(np.mean(t_place)), eval=float(np.mean(t_eval)),
+                adv=float(np.mean(t_adv)), step=float(np.mean(tot)), step_min=float(tot.min()),
+                step_max=float(tot.max()), ev=ev, adv_evals=adv, nc=vl.nc, ns=vl.ns,
+                cl=float(res.force[2] / (0.5 * sc.density * sc.speed ** 2
+                                         * 2.0 * sc.planform.half_area)),
+                steps_total=n, dt=dt)
+
+
+def print_steps(results):
+    r0 = results[0]
+    rule(f"2. Time per step, AR 8 impulsive start ({SCENE.relative_to(ROOT)}), "
+         f"{r0['nc']} x {r0['ns']} panels per semispan, symmetric, {r0['rows']} wake rows")
+    for r in results:
+        kind = "free wake" if r["free"] else "prescribed wake"
+        print(f"{kind}: {r['n_ramp']} steps to reach {r['rows']} rows took {r['t_ramp']:.1f} s; "
+              f"then {r['n_timed']} timed steps at {r['rows']} rows (capacity {r['rows']}); "
+              f"CL after step {r['steps_total']} (Ut/c = {r['steps_total'] * r['dt']:.2f}): "
+              f"{r['cl']:.4f}")
+    print()
+    hdr = (f"{'wake':<11} {'part':<10} {'s/step':>9} {'share':>6} {'BS evals':>10} "
+           f"{'BS rate/s':>10}")
+    print(hdr)
+    print("-" * len(hdr))
+    for r in results:
+        kind = "free" if r["free"] else "prescribed"
+        parts = (("place", r["place"], 0), ("evaluate", r["eval"], r["ev"]),
+                 ("advance", r["adv"], r["adv_evals"]))
+        for name, t, e in parts:
+            rate = fmt_rate(e / t) if e else "-"
+            print(f"{kind:<11} {name:<10} {t:>9.4f} {t / r['step']:>6.1%} {e:>10.3g} {rate:>10}")
+        e_tot = r["ev"] + r["adv_evals"]
+        print(f"{kind:<11} {'step':<10} {r['step']:>9.4f} {1:>6.0%} {e_tot:>10.3g} "
+              f"{fmt_rate(e_tot / r['step']):>10}   (min {r['step_min']:.4f}, "
+              f"max {r['step_max']:.4f} s)")
+    if len(results) == 2:
+        print()
+        print(f"free / prescribed wake time per step: {results[0]['step'] / results[1]['step']:.1f}")
+
+
+# ---------------------------------------------------------------------- main
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="small sizes, about 20 s")
+    args = ap.parse_args(argv)
+    if args.quick:
+        n = m = 2048
+        repeats, np_repeats, sym_check = 3, 1, 128
+        rows, n_timed = 100, 3
+    else:
+        n = m = 4096
+        repeats, np_repeats, sym_check = 5, 2, 256
+        rows, n_timed = 400, 10
+
+    t_start = time.perf_counter()
+    print(f"taichi_flap benchmark ({'--quick' if args.quick else 'full'})")
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.system()} "
+          f"{platform.release()}; Python {platform.python_version()}, NumPy {np.__version__}, "
+          f"Taichi {'.'.join(map(str, ti.__version__))}, backend {runtime.backend()}, float64")
+
+    bs = bench_biot_savart(n, m, repeats, np_repeats, sym_check)
+    steps = [bench_step(True, rows, n_timed), bench_step(False, rows, n_timed)]
+    print_steps(steps)
+
+    fr, pr = steps
+    wall = time.perf_counter() - t_start
+    rule("Summary")
+    print(f"Biot-Savart (a) sym=0, {bs['n']} x {bs['m']}:  {fmt_rate(bs['r_a'])} evals/s "
+          f"(target >= {TARGET:.1e} on 2 cores: {bs['r_a'] / TARGET:.2f} of it)")
+    print(f"Biot-Savart (a') sym=1:            {fmt_rate(bs['r_s'])} evals/s "
+          f"({bs['r_s'] / bs['r_a']:.2f} x (a))")
+    print(f"NumPy reference:                  {fmt_rate(bs['r_np'])} evals/s; "
+          f"(a) / NumPy = {bs['r_a'] / bs['r_np']:.1f}")
+    print(f"layout (b) fields / (a):          {bs['r_b'] / bs['r_a']:.3f}")
+    print(f"layout (c) (n, 3) / (a):          {bs['r_c'] / bs['r_a']:.3f}")
+    print(f"max rel. diff (a) vs NumPy:       {bs['diff_a'][0]:.2e} pointwise, "
+          f"{bs['diff_a'][1]:.2e} normwise (sym=1: {bs['diff_s'][0]:.2e})")
+    print(f"AR 8 free wake, {rows} rows:        {fr['step']:.4f} s/step "
+          f"(evaluate {fr['eval']:.4f}, advance {fr['adv']:.4f}, place {fr['place']:.4f})")
+    print(f"AR 8 prescribed wake, {rows} rows:  {pr['step']:.4f} s/step "
+          f"(evaluate {pr['eval']:.4f}, advance {pr['adv']:.4f}, place {pr['place']:.4f})")
+    print(f"total wall time:                  {wall:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
