@@ -23,11 +23,11 @@ Every ``shed_every`` commits (T_shed = shed_every dt) the line E becomes a mater
 a new row with the current TE circulation starts in front of it; with a free wake every material
 vertex then moves by its induced velocity over one shedding interval (forward Euler). At every
 commit all material vertices move with the freestream over dt. With shed_every = 1 this is the
-UVLM of Katz & Plotkin (2001, sec. 13.12). f, the shed offset, places the vorticity shed over an
-interval at that fraction of the interval's travel: 1 puts it where the fluid carries the TE
-line, K&P recommend 0.2 to 0.3 (sec. 13.10). The error in lift falls only as the square root of
-the mesh size with f = 1, and much faster near 0.25, against Wagner's and Theodorsen's 2D
-solutions (tools/shed_offset_2d.py); 0.25 is the default.
+UVLM of Katz & Plotkin (2001, sec. 13.12). f, the shed offset, places the vorticity shed over
+an interval at that fraction of the interval's travel: 1 puts it where the fluid carries the
+TE line, K&P recommend 0.2 to 0.3 (sec. 13.10). Against Wagner's and Theodorsen's 2D
+solutions the lift error at f = 1 is about twice (Wagner) to five times (plunge at k = 0.5)
+that at f = 0.25, the default; see tools/shed_offset_2d.py.
 """
 from __future__ import annotations
 

@@ -6,10 +6,16 @@ launching a kernel; nothing else may call ``ti.init``.
 """
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import sys
 
-import taichi as ti
+# quiet by default: no banner on import, warnings only (a user's own setting wins)
+os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
+os.environ.setdefault("TI_LOG_LEVEL", "warn")
+
+import taichi as ti  # noqa: E402
 
 _ARCH: str | None = None
 
@@ -27,11 +33,11 @@ def ensure(arch: str = "cpu", threads: int | None = None, quiet: bool = False) -
         return _ARCH
     if arch not in ("cpu", "gpu"):
         raise ValueError(f"arch must be 'cpu' or 'gpu', got {arch!r}")
-    common = dict(default_fp=ti.f64, default_ip=ti.i32, log_level=ti.WARN)
+    common = dict(default_fp=ti.f64, default_ip=ti.i32)
     if arch == "gpu":
         for name, backend in (("cuda", ti.cuda), ("vulkan", ti.vulkan)):
             try:
-                ti.init(arch=backend, **common)
+                _init(arch=backend, **common)
             except Exception:  # noqa: BLE001 - any failure means "not this backend"
                 continue
             if ti.lang.impl.current_cfg().arch == backend:
@@ -41,9 +47,15 @@ def ensure(arch: str = "cpu", threads: int | None = None, quiet: bool = False) -
             print("taichi_flap: no GPU backend (CUDA or Vulkan) available; running on the CPU",
                   file=sys.stderr)
     n = threads or os.cpu_count() or 1
-    ti.init(arch=ti.cpu, cpu_max_num_threads=n, **common)
+    _init(arch=ti.cpu, cpu_max_num_threads=n, **common)
     _ARCH = "cpu"
     return _ARCH
+
+
+def _init(**kw):
+    """ti.init without its "Starting on arch" line on stdout (a run's stdout is its report)."""
+    with contextlib.redirect_stdout(io.StringIO()):
+        ti.init(**kw)
 
 
 def backend() -> str | None:

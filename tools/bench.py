@@ -2,17 +2,18 @@
 
 Run from the repository root:
 
-    python tools/bench.py            # full run, about 2 minutes on 2 cores
-    python tools/bench.py --quick    # small sizes, about 20 s
+    python tools/bench.py            # full run, within about 2 minutes on 2 cores
+    python tools/bench.py --quick    # small sizes, within about 20 s
 
 What it measures
 ----------------
 1. Biot-Savart throughput, in segment evaluations per second: one evaluation is one
    (target point, segment) pair of the regularised Vatistas n = 2 segment formula of
    ``taichi_flap.kernels.biot_savart`` (an image pair with symmetric = 1 counts as two).
-   N random targets in the cube [-1, 1]^3 and M random short segments (length about 0.05 * sqrt(3)),
-   random circulations, r_c^4 = 1e-12, float64, Taichi CPU with all cores. Every kernel is
-   run once first (compilation excluded) and the best of several repeats is reported.
+   N random targets in the cube [-1, 1]^3 and M random short segments (each component of
+   b - a uniform in [-0.05, 0.05]), normally distributed circulations, r_c^4 = 1e-12,
+   float64, Taichi CPU with all cores. Every kernel is run once first (compilation
+   excluded) and the best of several repeats is reported.
 
    (a)  our kernel ``velocity_at_points``, symmetric = 0, component-major (3, n) ndarrays;
    (b)  a local kernel over Taichi fields, one 1-D field per component (x, y, z apart);
@@ -29,19 +30,21 @@ What it measures
    prints the fraction of it reached. Nothing here passes or fails on a time.
 
 2. Seconds per time step of scenes/validation/impulsive_ar8.yaml (4 x 13 panels per
-   semispan, symmetric) with a wake of 400 shed rows (100 with --quick): the scene is run
+   semispan, symmetric) with a wake of 400 shed rows (200 with --quick): the scene is run
    from the start, with its own free wake, until the lattice holds that many rows, then
    some further steps are timed with the wake capacity held at that size (wake: {rows: R},
-   so every new row drops the oldest). A step is ``motion.place`` + ``VortexLattice.evaluate``
-   (influence matrix, solve, loads) + ``VortexLattice.advance`` (shedding, free-wake roll-up,
-   convection); the table splits it. The same is repeated with a prescribed wake
-   (wake: {free: false}), where advance has no roll-up. "BS evals" is the number of
-   segment evaluations the step asks of the Biot-Savart kernel, and "BS rate" that number
-   over the time of the part, which shows how far each part is bound by the kernel.
+   so every new row drops the oldest); the times are medians over the timed steps, with
+   the fastest and slowest step alongside. A step is ``motion.place`` +
+   ``VortexLattice.evaluate`` (influence matrix, solve, loads) + ``VortexLattice.advance``
+   (shedding, free-wake roll-up, convection); the table splits it. The same is repeated
+   with a prescribed wake (wake: {free: false}), where advance has no roll-up. "BS evals"
+   is the number of segment evaluations the part asks of the Biot-Savart kernel and
+   "BS rate" that number over the part's time: near the rate of (a) in section 1, the part
+   is bound by the kernel; well below it, by the rest (solve, small kernels, Python).
 
-The machine the numbers come from is printed at the top. Timings on a shared machine vary
-from run to run by several per cent; compare numbers from the same run (the ratios) rather
-than across runs.
+The machine the numbers come from is printed at the top. On a shared machine timings vary
+from run to run, by up to a factor of two while something else runs; compare numbers from
+the same run (the ratios) rather than across runs, and rerun when a number looks off.
 """
 
 import argparse
@@ -311,7 +314,8 @@ def bench_step(free, rows, n_timed):
     sc = scene_mod.load(SCENE, {"time": {"duration": (rows + n_timed + 2) * dt},
                                 "wake": {"free": free, "rows": rows}})
     vl, X_W = simulate.build(sc)
-    assert vl.cap == rows, (vl.cap, rows)
+    if vl.cap != rows:
+        raise RuntimeError(f"wake capacity is {vl.cap} rows, expected {rows}")
     motion = sc.motion
     n = 0
     t0 = time.perf_counter()
@@ -337,12 +341,13 @@ def bench_step(free, rows, n_timed):
         t_eval.append(tc - tb)
         t_adv.append(td - tc)
         n += 1
-        assert vl.n_rows == rows
+        if vl.n_rows != rows:
+            raise RuntimeError(f"wake holds {vl.n_rows} rows, expected {rows}")
     ev, adv = step_evals(vl)
     tot = np.array(t_place) + np.array(t_eval) + np.array(t_adv)
     return dict(free=free, rows=rows, n_timed=n_timed, n_ramp=n_ramp, t_ramp=t_ramp,
-                place=float(np.mean(t_place)), eval=float(np.mean(t_eval)),
-                adv=float(np.mean(t_adv)), step=float(np.mean(tot)), step_min=float(tot.min()),
+                place=float(np.median(t_place)), eval=float(np.median(t_eval)),
+                adv=float(np.median(t_adv)), step=float(np.median(tot)), step_min=float(tot.min()),
                 step_max=float(tot.max()), ev=ev, adv_evals=adv, nc=vl.nc, ns=vl.ns,
                 cl=float(res.force[2] / (0.5 * sc.density * sc.speed ** 2
                                          * 2.0 * sc.planform.half_area)),
@@ -358,7 +363,8 @@ def print_steps(results):
         print(f"{kind}: {r['n_ramp']} steps to reach {r['rows']} rows took {r['t_ramp']:.1f} s; "
               f"then {r['n_timed']} timed steps at {r['rows']} rows (capacity {r['rows']}); "
               f"CL after step {r['steps_total']} (Ut/c = {r['steps_total'] * r['dt']:.2f}): "
-              f"{r['cl']:.4f}")
+              f"{r['cl']:.5f}")
+    print("s/step: median over the timed steps; share: of the median step; BS: Biot-Savart")
     print()
     hdr = (f"{'wake':<11} {'part':<10} {'s/step':>9} {'share':>6} {'BS evals':>10} "
            f"{'BS rate/s':>10}")
@@ -377,7 +383,8 @@ def print_steps(results):
               f"max {r['step_max']:.4f} s)")
     if len(results) == 2:
         print()
-        print(f"free / prescribed wake time per step: {results[0]['step'] / results[1]['step']:.1f}")
+        ratio = results[0]["step"] / results[1]["step"]
+        print(f"free / prescribed wake time per step: {ratio:.1f}")
 
 
 # ---------------------------------------------------------------------- main
@@ -388,7 +395,7 @@ def main(argv=None):
     if args.quick:
         n = m = 2048
         repeats, np_repeats, sym_check = 3, 1, 128
-        rows, n_timed = 100, 3
+        rows, n_timed = 200, 3
     else:
         n = m = 4096
         repeats, np_repeats, sym_check = 5, 2, 256
@@ -405,23 +412,28 @@ def main(argv=None):
     print_steps(steps)
 
     fr, pr = steps
-    wall = time.perf_counter() - t_start
     rule("Summary")
-    print(f"Biot-Savart (a) sym=0, {bs['n']} x {bs['m']}:  {fmt_rate(bs['r_a'])} evals/s "
-          f"(target >= {TARGET:.1e} on 2 cores: {bs['r_a'] / TARGET:.2f} of it)")
-    print(f"Biot-Savart (a') sym=1:            {fmt_rate(bs['r_s'])} evals/s "
-          f"({bs['r_s'] / bs['r_a']:.2f} x (a))")
-    print(f"NumPy reference:                  {fmt_rate(bs['r_np'])} evals/s; "
-          f"(a) / NumPy = {bs['r_a'] / bs['r_np']:.1f}")
-    print(f"layout (b) fields / (a):          {bs['r_b'] / bs['r_a']:.3f}")
-    print(f"layout (c) (n, 3) / (a):          {bs['r_c'] / bs['r_a']:.3f}")
-    print(f"max rel. diff (a) vs NumPy:       {bs['diff_a'][0]:.2e} pointwise, "
-          f"{bs['diff_a'][1]:.2e} normwise (sym=1: {bs['diff_s'][0]:.2e})")
-    print(f"AR 8 free wake, {rows} rows:        {fr['step']:.4f} s/step "
-          f"(evaluate {fr['eval']:.4f}, advance {fr['adv']:.4f}, place {fr['place']:.4f})")
-    print(f"AR 8 prescribed wake, {rows} rows:  {pr['step']:.4f} s/step "
-          f"(evaluate {pr['eval']:.4f}, advance {pr['adv']:.4f}, place {pr['place']:.4f})")
-    print(f"total wall time:                  {wall:.1f} s")
+    lines = [
+        (f"Biot-Savart (a) sym=0, {bs['n']} x {bs['m']}",
+         f"{fmt_rate(bs['r_a'])} evals/s (target >= {TARGET:.1e} on 2 cores: "
+         f"{bs['r_a'] / TARGET:.2f} of it)"),
+        ("Biot-Savart (a') sym=1",
+         f"{fmt_rate(bs['r_s'])} evals/s ({bs['r_s'] / bs['r_a']:.2f} x (a))"),
+        ("NumPy reference",
+         f"{fmt_rate(bs['r_np'])} evals/s; (a) / NumPy = {bs['r_a'] / bs['r_np']:.1f}"),
+        ("layout (b) 1-D fields / (a)", f"{bs['r_b'] / bs['r_a']:.3f}"),
+        ("layout (c) (n, 3) ndarrays / (a)", f"{bs['r_c'] / bs['r_a']:.3f}"),
+        ("max rel. diff (a) vs NumPy",
+         f"{bs['diff_a'][0]:.2e} pointwise, {bs['diff_a'][1]:.2e} normwise "
+         f"(sym=1: {bs['diff_s'][0]:.2e})"),
+        (f"AR 8 free wake, {rows} rows",
+         f"{fr['step']:.4f} s/step (evaluate {fr['eval']:.4f}, advance {fr['adv']:.4f})"),
+        (f"AR 8 prescribed wake, {rows} rows",
+         f"{pr['step']:.4f} s/step (evaluate {pr['eval']:.4f}, advance {pr['adv']:.4f})"),
+        ("total wall time", f"{time.perf_counter() - t_start:.1f} s"),
+    ]
+    for label, text in lines:
+        print(f"{label + ':':<36} {text}")
     return 0
 
 
