@@ -151,8 +151,19 @@ def test_the_katz_plotkin_scene_runs_exactly_as_written(tmp_path):
     assert s["final"]["CL"] == pytest.approx(0.4034, rel=0.03)   # K&P Program 16, Ut/c = 9.94
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in (SCENES / "validation").glob("*.yaml")))
-def test_every_validation_scene_parses(name):
+@pytest.mark.parametrize("name", sorted(str(p.relative_to(SCENES)) for p in SCENES.rglob("*.yaml")))
+def test_every_shipped_scene_parses(name):
     from taichi_flap import scene
-    sc = scene.load(SCENES / "validation" / name)
+    sc = scene.load(SCENES / name)
     assert sc.steps >= 1
+
+
+def test_the_outline_scene_runs_and_flapping_lifts(tmp_path):
+    """The example outline wing (cosine mesh, shedding every 2 steps, 2-period wake) runs
+    through the command line; flapping at 10 deg incidence gives a positive mean lift and a
+    mean thrust over the last period."""
+    out = tmp_path / "o"
+    assert cli.main(["run", str(SCENES / "outline_flap.yaml"), "-o", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["error"] is None and s["settings"]["wake_rows"] == 48
+    assert s["last_period_mean"]["CL"] > 0.0 > s["last_period_mean"]["CD"]

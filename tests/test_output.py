@@ -1,0 +1,29 @@
+"""Output writers (taichi_flap/output.py): whole files or nothing."""
+import os
+
+import pytest
+
+from taichi_flap import output
+
+
+def test_atomic_write_replaces_the_whole_file(tmp_path):
+    p = tmp_path / "a" / "summary.json"
+    output.atomic_write(p, "first version, long text\n")
+    output.atomic_write(p, "second\n")
+    assert p.read_text() == "second\n"
+    assert os.listdir(p.parent) == ["summary.json"]
+
+
+def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatch):
+    """If the write fails half-way, the previous file is intact and no temporary is left."""
+    p = tmp_path / "timeseries.csv"
+    output.atomic_write(p, "old,complete\n")
+
+    def broken_replace(src, dst):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(output.os, "replace", broken_replace)
+    with pytest.raises(KeyboardInterrupt):
+        output.atomic_write(p, "new,partial")
+    assert p.read_text() == "old,complete\n"
+    assert os.listdir(tmp_path) == ["timeseries.csv"]
