@@ -16,9 +16,9 @@ phi_p is the potential jump at the middle of panel (i, j), (G_ij + G_i-1,j) / 2 
 as in Katz & Plotkin (2001, sec. 13.12), rather than the ring's own G_ij: the bound vortex of
 the panel sits at its quarter chord, so the ring value over-counts the jump on the panel's
 front part. Over a flat plate the ring value puts the centre of each panel's vorticity at the
-panel's leading edge, the mid value at its middle; the impulsive-start transient (tests/
-test_validation.py) shows the difference, 9 % in CL at Ut/c = 0.5 with 4 chordwise panels.
-Both converge to the same load as the chordwise mesh is refined.
+panel's leading edge, the mid value at its middle (for one panel the ring value gives 4/3 of
+the exact integral of the potential jump over a steady flat-plate loading, 3 c G / 4, the mid
+value 2/3). Both converge to the same load as the chordwise mesh is refined.
 
 Midpoints: spanwise midpoint (L, j), L = 0..nc-1, has index L*ns + j; chordwise midpoint
 (r, j), r = 0..nc-1, j = 0..ns, has index nc*ns + r*(ns+1) + j.

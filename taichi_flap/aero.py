@@ -25,9 +25,9 @@ vertex then moves by its induced velocity over one shedding interval (forward Eu
 commit all material vertices move with the freestream over dt. With shed_every = 1 this is the
 UVLM of Katz & Plotkin (2001, sec. 13.12). f, the shed offset, places the vorticity shed over
 an interval at that fraction of the interval's travel: 1 puts it where the fluid carries the
-TE line, K&P recommend 0.2 to 0.3 (sec. 13.10). Against Wagner's and Theodorsen's 2D
-solutions the lift error at f = 1 is about twice (Wagner) to five times (plunge at k = 0.5)
-that at f = 0.25, the default; see tools/shed_offset_2d.py.
+TE line, K&P recommend 0.2 to 0.3 (sec. 13.10). tools/shed_offset_2d.py prints the lift
+error against Wagner's and Theodorsen's 2D solutions: at f = 1 it is about twice (Wagner) to
+five times (plunge at k = 0.5) that at f = 0.25, the default.
 """
 from __future__ import annotations
 
@@ -52,10 +52,10 @@ class AeroConfig:
     v_inf: tuple[float, float, float]
     dt: float
     core_radius: float
+    wake_rows: int                # capacity: the oldest rows beyond it are dropped
     symmetric: bool = False
     shed_every: int = 1
     free_wake: bool = True
-    wake_rows: int = 100          # capacity: the oldest rows beyond it are dropped
     span_fraction: tuple[float, ...] | None = None  # collocation point within each strip
     shed_offset: float = 0.25     # f in the module docstring
 
@@ -98,6 +98,7 @@ class VortexLattice:
         npan = nc * ns
         f = np.float64
         self.v_inf = np.asarray(cfg.v_inf, f).reshape(3).copy()
+        self.v_inf_dt = self.v_inf * cfg.dt
         self.rc4 = float(cfg.core_radius) ** 4
         self.sym = 1 if cfg.symmetric else 0
         sfrac = np.full(ns, 0.5) if cfg.span_fraction is None else np.asarray(cfg.span_fraction, f)
@@ -205,23 +206,24 @@ class VortexLattice:
 
     def advance(self, result: AeroLoads) -> None:
         """Commit an evaluated step: circulation history, shedding, roll-up, convection."""
-        nc, ns, cfg = self.nc, self.ns, self.cfg
+        ns, cfg = self.ns, self.cfg
         np.copyto(self.gamma_prev, result.gamma)
         n_step = self.steps
         self.steps += 1
         self.last = result
+        flat = self.wake_lines.reshape(3, -1)
+        roll_up = 0.0
         if n_step % cfg.shed_every == 0:
             self._shed(result)
             if cfg.free_wake:
                 n = self._segments(result.ring, result.gamma, result.shed_line, 0)
                 npts = self.n_rows * (ns + 1)
-                flat = self.wake_lines.reshape(3, -1)
                 self._velocity(flat, npts, n, self.u_wake)
                 if not np.all(np.isfinite(self.u_wake[:, :npts])):
                     raise NumericalError(n_step, n_step * cfg.dt, "non-finite wake velocity")
-                wake.displace(flat, npts, self.u_wake, cfg.shed_every * cfg.dt, np.zeros(3))
-        flat = self.wake_lines.reshape(3, -1)
-        wake.displace(flat, self.n_rows * (ns + 1), self.u_wake, 0.0, self.v_inf * cfg.dt)
+                roll_up = cfg.shed_every * cfg.dt
+        # one pass: roll-up over a shedding interval (if due) and freestream over dt
+        wake.displace(flat, self.n_rows * (ns + 1), self.u_wake, roll_up, self.v_inf_dt)
 
     def _shed(self, result: AeroLoads) -> None:
         """The shed line becomes material wake line 0 and a new row, carrying the current TE

@@ -64,13 +64,23 @@ def main(argv=None) -> int:
         return 2
     from . import output, runtime, simulate
 
-    runtime.ensure(args.arch or sc.arch, quiet=args.quiet)
     outdir = Path(args.out) if args.out else Path("runs") / sc.name
+    try:
+        outdir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        print(f"error: cannot create the output folder {outdir}: {exc.strerror or exc}",
+              file=sys.stderr)
+        return 2
+    runtime.ensure(args.arch or sc.arch, quiet=args.quiet)
     bar = _Progress(args.quiet)
     run = simulate.run_wing(sc, progress=bar)
     bar.close()
-    raw = dict(sc.raw)
-    output.write_run(outdir, run.summary, simulate.COLUMNS, run.table, raw)
+    try:
+        output.write_run(outdir, run.summary, simulate.COLUMNS, run.table, dict(sc.raw))
+    except OSError as exc:
+        print(f"error: cannot write the results to {outdir}: {exc.strerror or exc}",
+              file=sys.stderr)
+        return 2
     if run.error:
         print(f"error: {sc.file}: numerical failure at {run.error}; "
               f"{run.table.shape[0]} steps written to {outdir}", file=sys.stderr)

@@ -18,6 +18,7 @@ def atomic_write(path, data: str | bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     mode = "wb" if isinstance(data, bytes) else "w"
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    os.chmod(tmp, 0o666 & ~_umask())          # as an ordinary open() would create it
     try:
         with os.fdopen(fd, mode) as fh:
             fh.write(data)
@@ -30,12 +31,30 @@ def atomic_write(path, data: str | bytes) -> None:
         raise
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _json_safe(v):
+    """JSON has no NaN or infinity: write them as null."""
+    if isinstance(v, float) and not np.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: _json_safe(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_json_safe(x) for x in v]
+    return v
+
+
 def write_run(outdir, summary: dict, columns, table: np.ndarray, scene_raw: dict) -> None:
-    """summary.json, timeseries.csv (one row per step) and scene.yaml in ``outdir``."""
+    """timeseries.csv (one row per step), scene.yaml and, last, summary.json in ``outdir``,
+    each file atomically."""
     outdir = Path(outdir)
     buf = io.StringIO()
     buf.write(",".join(columns) + "\n")
     np.savetxt(buf, table, delimiter=",", fmt="%.10g")
     atomic_write(outdir / "timeseries.csv", buf.getvalue())
     atomic_write(outdir / "scene.yaml", yaml.safe_dump(scene_raw, sort_keys=False))
-    atomic_write(outdir / "summary.json", json.dumps(summary, indent=2, allow_nan=True) + "\n")
+    atomic_write(outdir / "summary.json", json.dumps(_json_safe(summary), indent=2, allow_nan=False) + "\n")

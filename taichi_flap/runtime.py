@@ -20,13 +20,12 @@ import taichi as ti  # noqa: E402
 _ARCH: str | None = None
 
 
-def ensure(arch: str = "cpu", threads: int | None = None, quiet: bool = False) -> str:
+def ensure(arch: str = "cpu", quiet: bool = False) -> str:
     """Initialise Taichi once and return the backend in use ("cpu", "cuda" or "vulkan").
 
     arch: "cpu" or "gpu". "gpu" tries CUDA, then Vulkan; when neither is there it says so in
     one line on stderr and runs on the CPU. A second call is a no-op that returns the backend
     chosen first (Taichi cannot be re-initialised without losing every kernel).
-    threads: CPU threads; default all cores.
     """
     global _ARCH
     if _ARCH is not None:
@@ -46,8 +45,7 @@ def ensure(arch: str = "cpu", threads: int | None = None, quiet: bool = False) -
         if not quiet:
             print("taichi_flap: no GPU backend (CUDA or Vulkan) available; running on the CPU",
                   file=sys.stderr)
-    n = threads or os.cpu_count() or 1
-    _init(arch=ti.cpu, cpu_max_num_threads=n, **common)
+    _init(arch=ti.cpu, cpu_max_num_threads=os.cpu_count() or 1, **common)
     _ARCH = "cpu"
     return _ARCH
 

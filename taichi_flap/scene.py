@@ -7,6 +7,7 @@ Taichi.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -80,10 +81,21 @@ class _Reader:
                 self.fail(key, "missing (expected " + ("an integer" if integer else "a number") + ")")
             return default
         v = d[name]
+        kind = "an integer" if integer else "a number"
+        if isinstance(v, str) and not integer:
+            # YAML 1.1 reads 1e-3 (no dot) as text; take it as the number it was meant to be
+            try:
+                v = float(v)
+            except ValueError:
+                pass
         if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
-            self.fail(key, f"expected {'an integer' if integer else 'a number'}, got {v!r}")
-        if not math.isfinite(v):
-            self.fail(key, f"expected a finite number, got {v!r}")
+            self.fail(key, f"expected {kind}, got {v!r}")
+        try:
+            finite = math.isfinite(v) and abs(v) < 1e100
+        except OverflowError:
+            finite = False
+        if not finite:
+            self.fail(key, f"expected {kind} of sensible size, got {_short(v)}")
         if lo is not None and (v <= lo if lo_open else v < lo):
             self.fail(key, f"expected a value {'>' if lo_open else '>='} {lo}, got {v!r}")
         if hi is not None and v > hi:
@@ -112,6 +124,17 @@ class _Reader:
             self.fail(key, "expected a non-empty string")
         return v
 
+
+def _short(v) -> str:
+    text = repr(v)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+# Sizes beyond these would not fit this machine's memory or time; they are scene errors.
+MAX_STEPS = 10_000_000
+MAX_PANELS = 4_000                 # the dense influence matrix is panels^2 doubles
+MAX_WAKE_VERTICES = 2_000_000      # wake rows x (spanwise panels + 1)
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._-]*")
 
 _MOTION_KEYS = {
     "steady": {"alpha_deg"},
@@ -163,6 +186,9 @@ def parse(data: dict, file: str = "<scene>") -> WingScene:
     r = _Reader(file)
     r.only(data, "", {"name", "model", "fluid", "wing", "motion", "time", "wake", "arch"})
     name = r.text(data, "name")
+    if not _NAME.fullmatch(name):
+        r.fail("name", "expected letters, digits, '.', '_' or '-' (it names the output folder), "
+                       f"got {_short(name)}")
     model = r.choice(data, "model", ("wing",))
     arch = r.choice(data, "arch", ("cpu", "gpu"), default="cpu")
     fluid = r.section(data, "fluid", {"density", "speed"})
@@ -192,6 +218,13 @@ def parse(data: dict, file: str = "<scene>") -> WingScene:
     ns = r.num(pan, "wing.panels.spanwise", lo=1, integer=True)
     spacing = r.choice(pan, "wing.panels.spacing", ("uniform", "cosine"), default="uniform")
     symmetric = r.boolean(w, "wing.symmetric", True)
+    c = planform.mean_chord
+    q = 0.5 * rho * speed * speed
+    S = 2.0 * planform.half_area
+    if not (math.isfinite(q) and q > 0 and math.isfinite(S) and S > 0 and c > 0
+            and math.isfinite(S * c * q)):
+        r.fail("fluid", "the dynamic pressure, wing area and mean chord must be finite and > 0 "
+                        f"(got q = {q:.3g} Pa, S = {S:.3g} m^2, c = {c:.3g} m)")
 
     mo = data.get("motion")
     if not isinstance(mo, dict):
@@ -199,16 +232,16 @@ def parse(data: dict, file: str = "<scene>") -> WingScene:
     mkind = r.choice(mo, "motion.kind", kinematics.KINDS)
     r.only(mo, "motion", {"kind"} | _MOTION_KEYS[mkind])
     alpha = math.radians(r.num(mo, "motion.alpha_deg", default=0.0, lo=-90.0, hi=90.0))
-    c = planform.mean_chord
     kw = dict(kind=mkind, alpha=alpha)
     if mkind in ("heave", "pitch"):
         k = r.num(mo, "motion.reduced_frequency", lo=0.0, lo_open=True)
         kw["omega"] = 2.0 * k * speed / c
         if mkind == "heave":
-            kw["h_amp"] = r.num(mo, "motion.amplitude", lo=0.0) * c
+            kw["h_amp"] = r.num(mo, "motion.amplitude", lo=0.0, hi=100.0) * c
         else:
             kw["a_amp"] = math.radians(r.num(mo, "motion.amplitude_deg", lo=0.0, hi=90.0))
-            kw["pivot"] = r.num(mo, "motion.pivot", default=0.25) * planform.chord(0.0)
+            kw["pivot"] = r.num(mo, "motion.pivot", default=0.25, lo=-10.0, hi=10.0) \
+                * planform.chord(0.0)
     elif mkind == "flap":
         kw["omega"] = 2.0 * math.pi * r.num(mo, "motion.frequency", lo=0.0, lo_open=True)
         kw["b_amp"] = math.radians(r.num(mo, "motion.amplitude_deg", lo=0.0, hi=90.0))
@@ -219,6 +252,11 @@ def parse(data: dict, file: str = "<scene>") -> WingScene:
     duration = r.num(tm, "time.duration", lo=0.0, lo_open=True)
     if duration < dt:
         r.fail("time.duration", f"expected at least one step (duration >= dt = {dt})")
+    if duration / dt > MAX_STEPS:
+        r.fail("time.duration", f"expected at most {MAX_STEPS} steps, got duration / dt = "
+                                f"{duration / dt:.3g}")
+    if nc * ns > MAX_PANELS:
+        r.fail("wing.panels", f"expected at most {MAX_PANELS} panels, got {nc} x {ns}")
 
     wk = r.section(data, "wake", {"free", "shed_every", "rows", "periods", "core_radius",
                                   "shed_offset"}, required=False)
@@ -234,6 +272,11 @@ def parse(data: dict, file: str = "<scene>") -> WingScene:
         if not motion.periodic:
             r.fail("wake.periods", f"needs a periodic motion (heave, pitch or flap), not {mkind}")
         rows = max(1, int(round(periods * motion.period / (shed_every * dt))))
+    n_shed = int(duration / dt) // shed_every + 1
+    if min(rows or n_shed, n_shed) * (ns + 1) > MAX_WAKE_VERTICES:
+        r.fail("wake", f"the wake would hold {min(rows or n_shed, n_shed)} rows of {ns + 1} "
+                       f"vertices, more than {MAX_WAKE_VERTICES}; limit it with wake.rows or "
+                       "wake.periods")
     core = r.num(wk, "wake.core_radius", default=0.01 * c, lo=0.0, lo_open=True)
     offset = r.num(wk, "wake.shed_offset", default=0.25, lo=0.0, lo_open=True, hi=1.0)
 

@@ -20,7 +20,7 @@ from .errors import NumericalError
 from .scene import WingScene
 
 COLUMNS = ("step", "t", "CL", "CD", "CY", "Cm", "Fx", "Fy", "Fz", "Mx", "My", "Mz", "motion")
-STEADY_TOL = 1e-4      # relative change of CL per chord travelled
+STEADY_TOL = 1e-4      # relative change of CL per chord travelled (of max(|CL|, 1e-3))
 
 
 @dataclass
@@ -82,9 +82,10 @@ def run_wing(scene: WingScene, progress=None) -> WingRun:
         done = n + 1
         if progress is not None:
             progress(done, n_steps)
-        if m.kind == "steady" and n > per_chord:
+        if m.kind == "steady" and n >= per_chord:
             cl_now, cl_then = table[n, 2], table[n - per_chord, 2]
-            if abs(cl_now - cl_then) < STEADY_TOL * abs(cl_now):
+            # relative change, with a floor so that a wing at zero lift converges too
+            if abs(cl_now - cl_then) < STEADY_TOL * max(abs(cl_now), 1e-3):
                 converged = True
                 break
     table = table[:done]

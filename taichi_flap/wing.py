@@ -50,8 +50,9 @@ def rectangle(aspect_ratio: float, chord: float) -> Planform:
 
 
 def outline(leading_edge, trailing_edge) -> Planform:
-    """Planform from [y, x] polylines (m); raises ValueError with a reason if it is not a
-    valid outline (see the module docstring)."""
+    """Planform from [y, x] polylines (m), shifted in x so that the root leading edge is the
+    origin; raises ValueError with a reason if it is not a valid outline (see the module
+    docstring)."""
     le = np.asarray(leading_edge, dtype=float)
     te = np.asarray(trailing_edge, dtype=float)
     for name, p in (("leading_edge", le), ("trailing_edge", te)):
@@ -63,6 +64,9 @@ def outline(leading_edge, trailing_edge) -> Planform:
             raise ValueError(f"{name} must start at y = 0 and have increasing y")
     if le[-1, 0] != te[-1, 0]:
         raise ValueError("leading_edge and trailing_edge must end at the same tip y")
+    # the wing frame's origin is the root leading edge
+    x0 = le[0, 1]
+    le, te = le - [0.0, x0], te - [0.0, x0]
     pf = Planform(le, te)
     ys = np.union1d(le[:, 0], te[:, 0])
     if np.any(pf.chord(ys) <= 0):

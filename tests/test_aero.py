@@ -3,7 +3,7 @@ the evaluate/advance contract, wake capacity and numerical failures."""
 import numpy as np
 import pytest
 
-from taichi_flap import aero, kinematics, scene, simulate, wing
+from taichi_flap import aero, scene, simulate, wing
 from taichi_flap.errors import NumericalError
 
 BASE = {
@@ -110,27 +110,71 @@ def test_evaluate_changes_no_state():
 
 
 def test_wake_capacity_drops_the_oldest_rows():
-    """With room for 4 rows, the wake keeps the 4 newest and moves with the flow."""
+    """With room for 4 rows, the wake keeps the 4 newest (their strengths are the last four
+    trailing-edge circulations, newest first) and they move with the flow."""
     sc, vl, X_W = make(wake={"free": False, "shed_every": 1, "rows": 4})
+    te = []
     for n in range(9):
-        vl.advance(vl.evaluate(*sc.motion.place(X_W, n * sc.dt)))
+        res = vl.evaluate(*sc.motion.place(X_W, n * sc.dt))
+        vl.advance(res)
+        te.append(res.gamma[(sc.nc - 1) * sc.ns:])
     lines, strengths = vl.wake_geometry()
-    assert strengths.shape == (4, sc.ns)
-    # prescribed wake: material lines one freestream step apart, newest nearest the wing
+    np.testing.assert_array_equal(strengths, np.array(te[::-1][:4]))
+    # prescribed wake: material lines one freestream step apart
     dx = np.diff(lines[0, 1:, 0])
     np.testing.assert_allclose(dx, sc.speed * sc.dt, rtol=1e-12)
 
 
-def test_panel_forces_sum_to_the_half_wing_and_moment_transfers():
-    """The totals are the per-panel sums (mirrored half added when symmetric), and the moment
-    about a point follows M_P = M_O - r_P x F."""
+def circulation_around(vl, res, x0, x1, z0, z1, y, n=64):
+    """Line integral of the induced velocity around the rectangle [x0, x1] x [z0, z1] in the
+    plane y, right-handed about +y (Gauss-Legendre, n points a side)."""
+    s, w = np.polynomial.legendre.leggauss(n)
+    total = 0.0
+    for (xa, za), (xb, zb) in [((x0, z1), (x1, z1)), ((x1, z1), (x1, z0)),
+                               ((x1, z0), (x0, z0)), ((x0, z0), (x0, z1))]:
+        pts = np.stack([xa + (xb - xa) * (s + 1) / 2, np.full(n, y), za + (zb - za) * (s + 1) / 2])
+        u = vl.induced_velocity(pts, res)
+        total += 0.5 * np.sum(w * (u[0] * (xb - xa) + u[2] * (zb - za)))
+    return total
+
+
+def test_kelvin_and_stokes_from_the_velocity_field():
+    """Kelvin's theorem seen in the flow itself: the circulation of the induced velocity round
+    a loop in a strip's mid-plane is the bound circulation of that strip when the loop holds
+    the wing section only, and zero when it holds the wing and all of its wake (heaving wing,
+    prescribed wake, after 12 steps). Tolerance 1e-5 (measured 4e-8 and 2e-9): the loop passes
+    0.1 m from the shed line, whose Vatistas core (r_c = 5 mm) holds 3e-6 of its circulation
+    outside that radius."""
+    d = {**BASE, "motion": {"kind": "heave", "alpha_deg": 4.0, "amplitude": 0.2,
+                            "reduced_frequency": 0.3},
+         "time": {"dt": 0.8, "duration": 12.0}, "wake": {"free": False}}
+    sc = scene.parse(d)
+    vl, X_W = simulate.build(sc)
+    for n in range(12):
+        res = vl.evaluate(*sc.motion.place(X_W, n * sc.dt))
+        vl.advance(res)
+    res = vl.evaluate(*sc.motion.place(X_W, 12 * sc.dt))
+    y = 0.5 * (X_W[1, 0, 1] + X_W[1, 0, 2])           # mid-plane of strip 1
+    bound = res.gamma[(sc.nc - 1) * sc.ns + 1]
+    z = sc.motion.state(12 * sc.dt)[4]
+    te = 0.5 * np.cos(0.07)                           # trailing edge x (chord 0.5, alpha 4 deg)
+    gap = 0.25 * sc.speed * sc.dt                     # the shed line sits this far behind it
+    wing_only = circulation_around(vl, res, -0.3, te + 0.5 * gap, z - 0.3, z + 0.3, y, n=128)
+    assert wing_only == pytest.approx(bound, rel=1e-5)
+    lines, _ = vl.wake_geometry()
+    everything = circulation_around(vl, res, -0.3, lines[0].max() + 0.5, -1.5, 1.5, y, n=128)
+    assert abs(everything) < 1e-5 * abs(bound)
+
+
+def test_panel_forces_sum_to_the_whole_wing():
+    """The totals are the per-panel sums with the mirrored half added: twice the x and z
+    components, no side force."""
     sc, vl, X_W = make()
     res = vl.evaluate(*sc.motion.place(X_W, 0.1))
     F = res.force_panel.sum(axis=1)
     np.testing.assert_allclose(res.force, [2 * F[0], 0.0, 2 * F[2]], rtol=1e-13)
-    p = np.array([0.3, -0.2, 0.1])
-    np.testing.assert_allclose(res.moment_about(p), res.moment - np.cross(p, res.force),
-                               rtol=1e-13)
+    M = res.moment_panel.sum(axis=1)
+    np.testing.assert_allclose(res.moment, [0.0, 2 * M[1], 0.0], atol=1e-13 * abs(M[1]))
 
 
 def test_non_finite_geometry_is_a_numerical_error_naming_the_step():
@@ -145,7 +189,8 @@ def test_non_finite_geometry_is_a_numerical_error_naming_the_step():
 
 
 def test_grid_of_the_wrong_shape_is_rejected():
-    cfg = aero.AeroConfig(nc=2, ns=3, rho=1.0, v_inf=(1.0, 0.0, 0.0), dt=0.1, core_radius=0.01)
+    cfg = aero.AeroConfig(nc=2, ns=3, rho=1.0, v_inf=(1.0, 0.0, 0.0), dt=0.1, core_radius=0.01,
+                          wake_rows=10)
     vl = aero.VortexLattice(cfg)
     X, _ = wing.mesh(wing.rectangle(2.0, 1.0), 3, 3)
     with pytest.raises(ValueError, match="vertex grid"):

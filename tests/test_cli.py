@@ -73,6 +73,7 @@ def test_default_output_folder_is_runs_slash_name(tmp_path, monkeypatch):
     (["wing", "panels", "spanwise"], 2.5, "wing.panels.spanwise", "integer"),
     (["time", "dt"], 0.0, "time.dt", "> 0"),
     (["time", "dt"], "fast", "time.dt", "number"),
+    (["time", "dt"], "nan", "time.dt", "sensible size"),
     (["wake", "shed_every"], 0, "wake.shed_every", ">= 1"),
     (["wake", "colour"], "red", "wake.colour", "unknown key"),
     (["motion", "kind"], "wobble", "motion.kind", "one of"),
@@ -80,6 +81,13 @@ def test_default_output_folder_is_runs_slash_name(tmp_path, monkeypatch):
     (["fluid", "speed"], -2.0, "fluid.speed", "> 0"),
     (["wing", "symmetric"], "yes", "wing.symmetric", "true or false"),
     (["motion", "frequency"], 2.0, "motion.frequency", "unknown key"),
+    (["name"], "../../escape", "name", "letters, digits"),
+    (["time", "duration"], 10 ** 400, "time.duration", "sensible size"),
+    (["time", "duration"], 1.0e12, "time.duration", "at most"),
+    (["wing", "panels", "spanwise"], 100000, "wing.panels", "at most"),
+    (["wing", "planform", "chord"], 1.0e-300, "fluid", "finite and > 0"),
+    (["fluid", "speed"], 1.0e-300, "fluid", "finite and > 0"),
+    (["motion", "amplitude"], 1.0e6, "motion.amplitude", "<= 100"),
 ])
 def test_bad_values_exit_2_with_one_line_naming_file_and_key(tmp_path, capsys, path, value,
                                                              key, expected):
@@ -91,6 +99,13 @@ def test_bad_values_exit_2_with_one_line_naming_file_and_key(tmp_path, capsys, p
     assert not (tmp_path / "o").exists()
 
 
+def test_exponent_without_a_dot_is_still_a_number(tmp_path):
+    """YAML 1.1 reads `dt: 2e-1` as the string '2e-1'; the scene takes it as 0.2."""
+    text = yaml.safe_dump(GOOD).replace("dt: 0.2", "dt: 2e-1")
+    from taichi_flap import scene
+    assert scene.load(write(tmp_path, text)).dt == 0.2
+
+
 def test_missing_file_and_yaml_syntax_error(tmp_path, capsys):
     assert cli.main(["run", str(tmp_path / "nope.yaml")]) == 2
     assert "nope.yaml" in capsys.readouterr().err
@@ -98,6 +113,14 @@ def test_missing_file_and_yaml_syntax_error(tmp_path, capsys):
     assert cli.main(["run", str(p)]) == 2
     err = capsys.readouterr().err
     assert "broken.yaml" in err and "YAML syntax error at line" in err
+
+
+def test_unwritable_output_folder_exits_2(tmp_path, capsys):
+    (tmp_path / "taken").write_text("a file, not a folder")
+    p = write(tmp_path, GOOD)
+    assert cli.main(["run", str(p), "-o", str(tmp_path / "taken"), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "taken" in err
 
 
 def test_bad_outline_names_the_planform(tmp_path, capsys):

@@ -29,7 +29,8 @@ def test_velocity_is_the_derivative_of_position(m):
 def test_positive_alpha_is_nose_up_and_positive_beta_lifts_both_tips():
     X_W, _ = wing.mesh(wing.rectangle(4.0, 1.0), 1, 2, full_span=True)
     X, _ = kinematics.WingMotion("steady", alpha=0.2).place(X_W, 0.0)
-    assert X[2, 1, 1] < 0.0 < 1.0                     # trailing edge below the leading edge
+    np.testing.assert_allclose(X[2, 0], 0.0, atol=1e-15)          # leading edge stays put
+    np.testing.assert_allclose(X[2, 1], -math.sin(0.2))           # trailing edge goes down
     m = kinematics.WingMotion("flap", omega=1.0, b_amp=0.5)
     X, _ = m.place(X_W, math.pi / 2)                  # beta = +0.5 rad
     tips = X[2, 0, [0, -1]]

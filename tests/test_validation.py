@@ -87,11 +87,16 @@ def theodorsen_plunge(k: float) -> complex:
     return math.pi * k ** 2 - 2j * math.pi * k * C
 
 
-def test_theodorsen_helper_reproduces_the_tabulated_values():
-    """|CL|/(h0/b) = 0.5283 at k = 0.1 and 1.9042 at k = 0.5 (shared/reference/uvlm.md,
-    table 3, computed with scipy.special.hankel2)."""
-    assert abs(theodorsen_plunge(0.1)) == pytest.approx(0.5283, abs=1e-4)
-    assert abs(theodorsen_plunge(0.5)) == pytest.approx(1.9042, abs=1e-4)
+def test_theodorsen_helper_reproduces_the_tabulated_function():
+    """C(k) = F + iG against the classical table of Theodorsen's function (F = 0.8319,
+    G = -0.1723 at k = 0.1; F = 0.5979, G = -0.1507 at k = 0.5; e.g. Bisplinghoff, Ashley &
+    Halfman 1955), and the plunge lift assembled from it: |CL|/(h0/b) = sqrt((pi k^2 + 2 pi k G)^2
+    + (2 pi k F)^2) = 0.5283 and 1.9042."""
+    for k, F, G, mag in ((0.1, 0.8319, -0.1723, 0.5283), (0.5, 0.5979, -0.1507, 1.9042)):
+        cl = theodorsen_plunge(k)
+        C = (cl - math.pi * k ** 2) / (-2j * math.pi * k)
+        assert C.real == pytest.approx(F, abs=1e-4) and C.imag == pytest.approx(G, abs=1e-4)
+        assert abs(cl) == pytest.approx(mag, abs=1e-4)
 
 
 @pytest.mark.parametrize("k", [0.1, 0.5])

@@ -2,8 +2,8 @@
 
 Run from the repository root:
 
-    python tools/bench.py            # full run, within about 2 minutes on 2 cores
-    python tools/bench.py --quick    # small sizes, within about 20 s
+    python tools/bench.py            # full run, about 40 s on 2 cores
+    python tools/bench.py --quick    # small sizes, about 10 s
 
 What it measures
 ----------------

@@ -5,8 +5,8 @@ vortices at the panels' quarter chords, collocation at three-quarter chord, the 
 vortex at the shed offset f times one step's travel behind the trailing edge carrying the
 current circulation change (implicit Kutta condition), older wake vortices convected with the
 freestream (a planar, prescribed wake), and the lift from unsteady Bernoulli with the
-panel-mean potential jump, exactly as the 3D kernels do it. (The root strip of an AR 100 wing
-in the 3D engine gives the same numbers to four digits.)
+panel-mean potential jump, as the 3D kernels do it. (With the offset 1, the root strip of an
+AR 100 wing in the 3D engine gave the same Wagner numbers as this code to four digits.)
 
 It prints the error against the exact 2D solutions, Wagner's indicial lift (R. T. Jones's
 table of the exact function) and Theodorsen's plunge response, for several offsets f and
