@@ -16,8 +16,8 @@ times F becomes, with r0.(r1/|r1| - r2/|r2|) = (|r1|+|r2|)(|r1||r2| - r1.r2)/(|r
     v = G/(4 pi) c (|r1|+|r2|)(|r1||r2| - r1.r2) / (|r1||r2| sqrt(r_c^4 |r0|^4 + |c|^4)),
 
 which has no singular point for r_c > 0: on the filament c = 0, at an end point the first
-bracket vanishes as fast as the product |r1||r2|, and a zero-length segment induces nothing. Three square roots and one division per
-evaluation.
+bracket vanishes as fast as the product |r1||r2|, and a zero-length segment induces nothing.
+Three square roots and one division per evaluation.
 
 Symmetry plane y = 0: the image of a segment (a, b, G) is (Ma, Mb, -G) with M = diag(1,-1,1);
 its velocity at p equals M v(Mp) of the segment itself, so the image costs a second point,

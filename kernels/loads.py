@@ -106,9 +106,9 @@ def panel_loads(
         if i > 0:
             dphi += gamma[p - ns] - gamma_prev[p - ns]
         fu = rho * 0.5 * dphi / dt * area[p] * n
-        centre = 0.25 * ti.Vector([X[0, i, j] + X[0, i + 1, j] + X[0, i, j + 1] + X[0, i + 1, j + 1],
-                                   X[1, i, j] + X[1, i + 1, j] + X[1, i, j + 1] + X[1, i + 1, j + 1],
-                                   X[2, i, j] + X[2, i + 1, j] + X[2, i, j + 1] + X[2, i + 1, j + 1]])
+        centre = ti.Vector([0.0, 0.0, 0.0])
+        for k in ti.static(range(3)):
+            centre[k] = 0.25 * (X[k, i, j] + X[k, i + 1, j] + X[k, i, j + 1] + X[k, i + 1, j + 1])
         f += fu
         m += centre.cross(fu)
         for k in ti.static(range(3)):

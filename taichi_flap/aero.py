@@ -136,7 +136,8 @@ class VortexLattice:
     def _check_grid(self, X) -> np.ndarray:
         X = np.ascontiguousarray(X, dtype=np.float64)
         if X.shape != (3, self.nc + 1, self.ns + 1):
-            raise ValueError(f"vertex grid must be (3, {self.nc + 1}, {self.ns + 1}), got {X.shape}")
+            raise ValueError(f"vertex grid must be (3, {self.nc + 1}, {self.ns + 1}), "
+                             f"got {X.shape}")
         return X
 
     def _segments(self, ring, gamma, shed_line, r0: int) -> int:

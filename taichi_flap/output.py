@@ -57,4 +57,5 @@ def write_run(outdir, summary: dict, columns, table: np.ndarray, scene_raw: dict
     np.savetxt(buf, table, delimiter=",", fmt="%.10g")
     atomic_write(outdir / "timeseries.csv", buf.getvalue())
     atomic_write(outdir / "scene.yaml", yaml.safe_dump(scene_raw, sort_keys=False))
-    atomic_write(outdir / "summary.json", json.dumps(_json_safe(summary), indent=2, allow_nan=False) + "\n")
+    text = json.dumps(_json_safe(summary), indent=2, allow_nan=False) + "\n"
+    atomic_write(outdir / "summary.json", text)

@@ -78,7 +78,7 @@ class _Reader:
         name = key.rsplit(".", 1)[-1]
         if name not in d or d[name] is None:
             if default is None:
-                self.fail(key, "missing (expected " + ("an integer" if integer else "a number") + ")")
+                self.fail(key, f"missing (expected {'an integer' if integer else 'a number'})")
             return default
         v = d[name]
         kind = "an integer" if integer else "a number"
@@ -88,7 +88,8 @@ class _Reader:
                 v = float(v)
             except ValueError:
                 pass
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
+        if (isinstance(v, bool) or not isinstance(v, (int, float))
+                or (integer and not isinstance(v, int))):
             self.fail(key, f"expected {kind}, got {v!r}")
         try:
             finite = math.isfinite(v) and abs(v) < 1e100

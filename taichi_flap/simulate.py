@@ -138,7 +138,8 @@ def summarise(scene: WingScene, vl, table, wall, error, converged) -> dict:
     if m.periodic and len(table) and table[-1, 1] >= m.period - 1e-12:
         t = table[:, 1]
         sel = t > t[-1] - m.period + 0.5 * scene.dt
-        out["last_period_mean"] = {k: float(np.mean(table[sel, 2 + i])) for i, k in enumerate(names)}
+        out["last_period_mean"] = {k: float(np.mean(table[sel, 2 + i]))
+                                   for i, k in enumerate(names)}
         _, amp, ph = first_harmonic(t[sel], table[sel, 2], m.omega)
         _, _, ph_m = first_harmonic(t[sel], table[sel, -1], m.omega)
         dph = math.degrees(ph - ph_m)

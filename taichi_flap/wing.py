@@ -70,7 +70,8 @@ def outline(leading_edge, trailing_edge) -> Planform:
     pf = Planform(le, te)
     ys = np.union1d(le[:, 0], te[:, 0])
     if np.any(pf.chord(ys) <= 0):
-        raise ValueError("the chord (trailing_edge x - leading_edge x) must be > 0 at every station")
+        raise ValueError("the chord (trailing_edge x - leading_edge x) must be > 0 at every "
+                         "station")
     return pf
 
 

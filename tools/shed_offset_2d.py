@@ -61,7 +61,8 @@ def wagner_errors(nc: int, per_chord: int, offset: float) -> dict:
     alpha = math.radians(1.0)
     dt = 1.0 / per_chord
     cl = plate_2d(nc, dt, int(6 * per_chord) + 1, lambda t: -alpha, offset)
-    return {s: cl[int(round(s * per_chord))] / (2 * math.pi * alpha) / v - 1 for s, v in WAGNER.items()}
+    steady = 2 * math.pi * alpha
+    return {s: cl[int(round(s * per_chord))] / steady / v - 1 for s, v in WAGNER.items()}
 
 
 def theodorsen_errors(nc: int, k: float, per_period: int, offset: float) -> tuple[float, float]:
