@@ -13,11 +13,17 @@ singular segment velocity (Katz & Plotkin 2001, eq. 10.115)
 
 times F becomes, with r0.(r1/|r1| - r2/|r2|) = (|r1|+|r2|)(|r1||r2| - r1.r2)/(|r1||r2|),
 
-    v = G/(4 pi) c (|r1|+|r2|)(|r1||r2| - r1.r2) / (|r1||r2| sqrt(r_c^4 |r0|^4 + |c|^4)),
+    v = G/(4 pi) c (|r1|+|r2|)(|r1||r2| - r1.r2) / (|r1||r2| sqrt(r_c^4 |r0|^4 + |c|^4)).
 
-which has no singular point for r_c > 0: on the filament c = 0, at an end point the first
-bracket vanishes as fast as the product |r1||r2|, and a zero-length segment induces nothing.
-Three square roots and one division per evaluation.
+With a = |r1|^2, b = |r2|^2, s = |r1||r2| = sqrt(ab) and (|r1|+|r2|)^2 = a + b + 2s this is
+
+    v = G/(4 pi) c (s - r1.r2) sqrt((a + b + 2s) / (a b (r_c^4 |r0|^4 + |c|^4))),
+
+two square roots and one division per evaluation instead of three and one (the divide/sqrt
+unit bounds the kernel: 1.28x faster, tools/bench.py). It has no singular point for
+r_c > 0: on the filament c = 0, at an end point s - r1.r2 = 0, and for a zero-length segment
+c = 0; the 1e-250 in the denominator keeps those products finite (it is below a b (...) by
+hundreds of orders of magnitude for any lengths above 1e-15 m).
 
 Symmetry plane y = 0: the image of a segment (a, b, G) is (Ma, Mb, -G) with M = diag(1,-1,1);
 its velocity at p equals M v(Mp) of the segment itself, so the image costs a second point,
@@ -49,13 +55,12 @@ def segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4):
     l0y = by - ay
     l0z = bz - az
     l2 = l0x * l0x + l0y * l0y + l0z * l0z
-    n1 = ti.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-    n2 = ti.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+    a = r1x * r1x + r1y * r1y + r1z * r1z
+    b = r2x * r2x + r2y * r2y + r2z * r2z
     d = r1x * r2x + r1y * r2y + r1z * r2z
-    n12 = n1 * n2
-    # 1e-200 only keeps k finite where the exact value of k * c is 0 (an end point, a
-    # zero-length segment, a point on the filament's line): there c is exactly 0.
-    k = g * (n1 + n2) * (n12 - d) / (n12 * ti.sqrt(rc4 * l2 * l2 + c2 * c2) + 1e-200)
+    ab = a * b
+    s = ti.sqrt(ab)
+    k = g * (s - d) * ti.sqrt((a + b + 2.0 * s) / (ab * (rc4 * l2 * l2 + c2 * c2) + 1e-250))
     return k * cx, k * cy, k * cz
 
 
