@@ -32,6 +32,8 @@ not a second segment load.
 import taichi as ti
 
 FOUR_PI_INV = 1.0 / (4.0 * 3.141592653589793)
+MAX_CHUNKS = 32          # segment chunks per point when there are few points
+FEW_POINTS = 1024        # below this many points the segments are chunked
 
 
 @ti.func
@@ -75,14 +77,29 @@ def velocity_at_points(
     rc4: ti.f64,
     symmetric: ti.i32,
     out: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    partial: ti.types.ndarray(dtype=ti.f64, ndim=3),
 ):
     """out[:, i] = velocity at pts[:, i] induced by segments 0..n_seg-1 (and their images).
 
     pts: (3, >= n_pts) points in the aero frame, m. seg_a, seg_b: (3, >= n_seg) segment ends;
     seg_g: (>= n_seg,) circulation, m^2/s. out: (3, >= n_pts), m/s, overwritten.
     symmetric != 0 adds the image system in the plane y = 0.
+
+    The parallel loop runs over (point, chunk of segments) pairs: with few points (a wing's
+    collocation points) a loop over points alone kept one core idle (measured: half the rate
+    at 52 points), so below FEW_POINTS points the segments are split into up to MAX_CHUNKS
+    chunks. The chunk sums go to the scratch ``partial`` (MAX_CHUNKS, 3, FEW_POINTS) and are
+    added in a fixed order, so that results are the same bit for bit from run to run.
     """
-    for i in range(n_pts):
+    n_chunk = 1
+    if n_pts < FEW_POINTS:
+        n_chunk = ti.max(1, ti.min(FEW_POINTS // ti.max(n_pts, 1), n_seg // 256, MAX_CHUNKS))
+    per = (n_seg + n_chunk - 1) // n_chunk
+    for t in range(n_pts * n_chunk):
+        i = t % n_pts
+        c = t // n_pts
+        j0 = c * per
+        j1 = ti.min(j0 + per, n_seg)
         px = pts[0, i]
         py = pts[1, i]
         pz = pts[2, i]
@@ -90,7 +107,7 @@ def velocity_at_points(
         sy = 0.0
         sz = 0.0
         if symmetric != 0:
-            for j in range(n_seg):
+            for j in range(j0, j1):
                 ax = seg_a[0, j]
                 ay = seg_a[1, j]
                 az = seg_a[2, j]
@@ -104,12 +121,24 @@ def velocity_at_points(
                 sy += vy - wy
                 sz += vz + wz
         else:
-            for j in range(n_seg):
+            for j in range(j0, j1):
                 vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, j], seg_a[1, j], seg_a[2, j],
                                               seg_b[0, j], seg_b[1, j], seg_b[2, j], seg_g[j], rc4)
                 sx += vx
                 sy += vy
                 sz += vz
-        out[0, i] = sx * FOUR_PI_INV
-        out[1, i] = sy * FOUR_PI_INV
-        out[2, i] = sz * FOUR_PI_INV
+        if n_chunk == 1:
+            out[0, i] = sx * FOUR_PI_INV
+            out[1, i] = sy * FOUR_PI_INV
+            out[2, i] = sz * FOUR_PI_INV
+        else:
+            partial[c, 0, i] = sx
+            partial[c, 1, i] = sy
+            partial[c, 2, i] = sz
+    if n_chunk > 1:
+        for i in range(n_pts):
+            for k in ti.static(range(3)):
+                acc = 0.0
+                for c in range(n_chunk):
+                    acc += partial[c, k, i]
+                out[k, i] = acc * FOUR_PI_INV

@@ -128,6 +128,7 @@ class VortexLattice:
         self.seg_a = np.zeros((3, nseg))
         self.seg_b = np.zeros((3, nseg))
         self.seg_g = np.zeros(nseg)
+        self.partial = np.zeros((biot_savart.MAX_CHUNKS, 3, biot_savart.FEW_POINTS))
         self.gamma_prev = np.zeros(npan)
         self.steps = 0          # committed steps
         self.last: AeroLoads | None = None
@@ -149,7 +150,7 @@ class VortexLattice:
 
     def _velocity(self, pts, n_pts, n_seg, out):
         biot_savart.velocity_at_points(pts, n_pts, self.seg_a, self.seg_b, self.seg_g, n_seg,
-                                       self.rc4, self.sym, out)
+                                       self.rc4, self.sym, out, self.partial)
 
     # ------------------------------------------------------------------ the two operations
     def evaluate(self, X, Xd) -> AeroLoads:

@@ -8,7 +8,9 @@ from taichi_flap import runtime
 
 runtime.ensure()
 
-from taichi_flap.kernels.biot_savart import velocity_at_points  # noqa: E402
+from taichi_flap.kernels.biot_savart import FEW_POINTS, MAX_CHUNKS, velocity_at_points  # noqa: E402
+
+SCRATCH = np.zeros((MAX_CHUNKS, 3, FEW_POINTS))  # the kernel's chunk sums
 
 TINY_CORE = 1e-40  # rc^4: effectively singular for all distances used here
 
@@ -21,7 +23,7 @@ def induced(pts, seg_a, seg_b, seg_g, rc4=TINY_CORE, symmetric=0):
     seg_g = np.ascontiguousarray(np.atleast_1d(seg_g), dtype=np.float64)
     out = np.zeros_like(pts)
     velocity_at_points(pts, pts.shape[1], seg_a, seg_b, seg_g, seg_g.shape[0], float(rc4),
-                       int(symmetric), out)
+                       int(symmetric), out, SCRATCH)
     return out
 
 
@@ -254,9 +256,28 @@ def test_only_n_pts_targets_and_n_seg_segments_are_used():
     out = np.full((3, cap), sentinel)
     for sym in (0, 1):
         out[:] = sentinel
-        velocity_at_points(pts, n_pts, sa, sb, sg, 4, 1e-40, sym, out)
+        velocity_at_points(pts, n_pts, sa, sb, sg, 4, 1e-40, sym, out, SCRATCH)
         assert np.all(out[:, n_pts:] == sentinel)
         if sym == 0:
             expected = 2.0 * np.sqrt(2.0) * g / (np.pi * side)
             np.testing.assert_allclose(out[2, :n_pts], expected, rtol=1e-13)
             np.testing.assert_allclose(out[:2, :n_pts], 0.0, atol=1e-13)
+
+
+def test_few_points_many_segments_is_chunked_deterministically():
+    """Few points and many segments take the chunked path (segment sums added in a fixed
+    order): the result equals the unchunked evaluation (the same points repeated past
+    FEW_POINTS) to round-off, and two calls agree bit for bit."""
+    rng = np.random.default_rng(11)
+    n, m = 7, 5000
+    pts = rng.uniform(-1.0, 1.0, (3, n))
+    a = rng.uniform(-1.0, 1.0, (3, m))
+    b = a + rng.uniform(-0.05, 0.05, (3, m))
+    g = rng.standard_normal(m)
+    for sym in (0, 1):
+        many = induced(pts, a, b, g, 1e-8, sym)
+        again = induced(pts, a, b, g, 1e-8, sym)
+        np.testing.assert_array_equal(many, again)
+        reps = FEW_POINTS // n + 1
+        unchunked = induced(np.tile(pts, reps), a, b, g, 1e-8, sym)[:, :n]
+        np.testing.assert_allclose(many, unchunked, rtol=1e-12, atol=1e-12 * np.abs(many).max())

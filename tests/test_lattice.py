@@ -8,7 +8,9 @@ from taichi_flap import runtime
 
 runtime.ensure()
 
-from taichi_flap.kernels.biot_savart import velocity_at_points  # noqa: E402
+from taichi_flap.kernels.biot_savart import FEW_POINTS, MAX_CHUNKS, velocity_at_points  # noqa: E402
+
+SCRATCH = np.zeros((MAX_CHUNKS, 3, FEW_POINTS))  # the kernel's chunk sums
 from taichi_flap.kernels.lattice import build_segments, segment_count  # noqa: E402
 
 NC, NS, N_ROWS, CAP = 3, 4, 3, 5
@@ -121,7 +123,7 @@ def build(ring, gamma, wake_lines, wake_gamma, r0, r1, extra=3):
 
 def kernel_velocity(pts, seg_a, seg_b, seg_g, n_seg):
     out = np.zeros_like(pts)
-    velocity_at_points(pts, pts.shape[1], seg_a, seg_b, seg_g, n_seg, 1e-40, 0, out)
+    velocity_at_points(pts, pts.shape[1], seg_a, seg_b, seg_g, n_seg, 1e-40, 0, out, SCRATCH)
     return out
 
 

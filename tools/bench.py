@@ -70,7 +70,9 @@ from taichi_flap import scene as scene_mod  # noqa: E402
 from taichi_flap import simulate  # noqa: E402
 from taichi_flap.kernels import lattice  # noqa: E402
 from taichi_flap.kernels.biot_savart import (  # noqa: E402
-    FOUR_PI_INV, segment_velocity, velocity_at_points)
+    FEW_POINTS, FOUR_PI_INV, MAX_CHUNKS, segment_velocity, velocity_at_points)
+
+SCRATCH = np.zeros((MAX_CHUNKS, 3, FEW_POINTS))  # the kernel's chunk sums
 
 TARGET = 1.0e9  # evaluations/s on a 2-core machine (project brief)
 RC4 = 1.0e-12
@@ -207,9 +209,9 @@ def bench_biot_savart(n, m, repeats, np_repeats, sym_check):
 
     # (a) our kernel, component-major
     out_a = np.zeros((3, n))
-    run_a = lambda: velocity_at_points(pts, n, seg_a, seg_b, seg_g, m, RC4, 0, out_a)  # noqa: E731
+    run_a = lambda: velocity_at_points(pts, n, seg_a, seg_b, seg_g, m, RC4, 0, out_a, SCRATCH)  # noqa: E731
     out_s = np.zeros((3, n))
-    run_s = lambda: velocity_at_points(pts, n, seg_a, seg_b, seg_g, m, RC4, 1, out_s)  # noqa: E731
+    run_s = lambda: velocity_at_points(pts, n, seg_a, seg_b, seg_g, m, RC4, 1, out_s, SCRATCH)  # noqa: E731
 
     # (b) Taichi fields, one 1-D field per component
     f_p = [ti.field(ti.f64, shape=n) for _ in range(3)]
