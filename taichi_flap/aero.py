@@ -13,19 +13,26 @@ Two time scales (Senda et al., sec. 2.6): ``evaluate`` is called every dynamics 
 solves the bound circulation for a trial geometry without changing any state; ``advance``
 commits an evaluated step. The wake behind the trailing edge (TE) is, in order:
 
-- the nascent row, from the TE to the shed line E = TE + f (v_inf - v_TE) T_shed, which moves
-  with the wing; it carries the current TE circulation (implicit Kutta condition);
+- the nascent row, from the TE to the shed line E = TE + (f dt + tau^2 / (2 T_shed))
+  (v_inf - v_TE), tau the time since the step after the last shedding; E moves with the wing,
+  and the row carries the current TE circulation (implicit Kutta condition);
 - the newest shed row, from E to the last shed line, carrying the TE circulation at the last
   shedding: between sheddings it stretches as the wing moves;
 - older shed rows between material wake lines.
 
 Every ``shed_every`` commits (T_shed = shed_every dt) the line E becomes a material wake line and
-a new row with the current TE circulation starts in front of it; with a free wake every material
-vertex then moves by its induced velocity over one shedding interval (forward Euler). At every
-commit all material vertices move with the freestream over dt. With shed_every = 1 this is the
+a new row with the current TE circulation starts in front of it; with a free wake the induced
+velocity of every material vertex is then evaluated. At every commit all material vertices
+move over dt with the freestream plus that induced velocity (held over the interval, forward
+Euler): one roll-up evaluation per interval, but a wake that moves smoothly, so that the bound
+circulation (and its time derivative in the loads) does not jump when dt << T_shed. With shed_every = 1 this is the
 UVLM of Katz & Plotkin (2001, sec. 13.12). f, the shed offset, places the vorticity shed over
 an interval at that fraction of the interval's travel: 1 puts it where the fluid carries the
-TE line, K&P recommend 0.2 to 0.3 (sec. 13.10). tools/shed_offset_2d.py prints the lift
+TE line, K&P recommend 0.2 to 0.3 (sec. 13.10). With shed_every > 1 the tau^2 term carries
+E away from the TE over the interval, reaching half an interval's travel (the centroid of the
+vorticity shed in it) at the fluid's speed just as it is released, so that the released line
+moves on without a jump in position or velocity; with a fixed offset the loads showed a
+saw-tooth at the shedding frequency (8 % of the lift amplitude at 10 steps per interval). tools/shed_offset_2d.py prints the lift
 error against Wagner's and Theodorsen's 2D solutions: at f = 1 it is about twice (Wagner) to
 five times (plunge at k = 0.5) that at f = 0.25, the default.
 """
@@ -164,10 +171,14 @@ class VortexLattice:
         npan = nc * ns
         geometry.panel_geometry(X, Xd, self.s_frac, self.ring, self.ring_d, self.colloc,
                                 self.colloc_d, self.normal, self.area)
-        # the end of the nascent row: f of the fluid's travel past the TE in one interval
+        # the end of the nascent row (module docstring): f dt of the fluid's travel past the
+        # TE, plus tau^2 / (2 T_shed) once tau = t - (last shedding + dt) has grown
         te, te_d = self.ring[:, nc, :], self.ring_d[:, nc, :]
-        t_shed = self.cfg.shed_every * self.cfg.dt
-        np.copyto(self.shed_line, te + self.cfg.shed_offset * t_shed * (self.v_inf[:, None] - te_d))
+        cfg = self.cfg
+        n = self.steps
+        tau = 0.0 if n == 0 else (n - 1 - ((n - 1) // cfg.shed_every) * cfg.shed_every) * cfg.dt
+        travel = cfg.shed_offset * cfg.dt + tau * tau / (2.0 * cfg.shed_every * cfg.dt)
+        np.copyto(self.shed_line, te + travel * (self.v_inf[:, None] - te_d))
         influence.influence_matrix(self.ring, self.shed_line, self.colloc, self.normal,
                                    self.rc4, self.sym, self.A)
         # wake-induced velocity at the collocation points (shed rows only; the nascent row
@@ -214,7 +225,6 @@ class VortexLattice:
         self.steps += 1
         self.last = result
         flat = self.wake_lines.reshape(3, -1)
-        roll_up = 0.0
         if n_step % cfg.shed_every == 0:
             self._shed(result)
             if cfg.free_wake:
@@ -223,9 +233,10 @@ class VortexLattice:
                 self._velocity(flat, npts, n, self.u_wake)
                 if not np.all(np.isfinite(self.u_wake[:, :npts])):
                     raise NumericalError(n_step, n_step * cfg.dt, "non-finite wake velocity")
-                roll_up = cfg.shed_every * cfg.dt
-        # one pass: roll-up over a shedding interval (if due) and freestream over dt
-        wake.displace(flat, self.n_rows * (ns + 1), self.u_wake, roll_up, self.v_inf_dt)
+        # every step, each material vertex moves with the freestream plus the induced velocity
+        # found at the last shedding (zero for a prescribed wake): the roll-up is evaluated
+        # once per shedding interval but applied smoothly, so that the wake never jumps
+        wake.displace(flat, self.n_rows * (ns + 1), self.u_wake, cfg.dt, self.v_inf_dt)
 
     def _shed(self, result: AeroLoads) -> None:
         """The shed line becomes material wake line 0 and a new row, carrying the current TE

@@ -73,10 +73,19 @@ def main(argv=None) -> int:
         return 2
     runtime.ensure(args.arch or sc.arch, quiet=args.quiet)
     bar = _Progress(args.quiet)
-    run = simulate.run_wing(sc, progress=bar)
+    if isinstance(sc, scene_mod.WingScene):
+        run = simulate.run_wing(sc, progress=bar)
+        columns = simulate.COLUMNS
+    else:
+        from . import flight
+        run = flight.run(sc, progress=bar)
+        columns = run.columns
     bar.close()
     try:
-        output.write_run(outdir, run.summary, simulate.COLUMNS, run.table, dict(sc.raw))
+        output.write_run(outdir, run.summary, columns, run.table, dict(sc.raw))
+        if not isinstance(sc, scene_mod.WingScene) and run.table.shape[0] > 1:
+            from . import plots
+            plots.write_flight_figures(outdir, run)
     except OSError as exc:
         print(f"error: cannot write the results to {outdir}: {exc.strerror or exc}",
               file=sys.stderr)
@@ -87,10 +96,14 @@ def main(argv=None) -> int:
         return 1
     if not args.quiet:
         s = run.summary
-        fin = s.get("final", {})
-        print(f"{sc.name}: {s['steps']} steps in {s['wall_time_s']:.1f} s; final CL = "
-              f"{fin.get('CL', float('nan')):.4f}, CD = {fin.get('CD', float('nan')):.4f}; "
-              f"wrote {outdir}/")
+        if "final" in s:
+            what = f"final CL = {s['final']['CL']:.4f}, CD = {s['final']['CD']:.4f}"
+        elif "mean_L" in s:
+            what = (f"mean L = {s['mean_L']:.3e} N, D = {s['mean_D']:.3e} N, "
+                    f"M = {s['mean_M']:.3e} N m")
+        else:
+            what = f"{s.get('seconds_per_period', 0):.2f} s per period"
+        print(f"{sc.name}: {s['steps']} steps in {s['wall_time_s']:.1f} s; {what}; wrote {outdir}/")
     return 0
 
 

@@ -10,7 +10,7 @@ in the wind tunnel the mainstream blows along -x_I), z_I up, y_I to the butterfl
 gravity is -g z_I. Thorax frame B: origin at the thorax centre of mass, x_B along the body
 axis towards the head, z_B dorsal, y_B to the left.
 
-        z_B (dorsal)                        wing joint j_W (on the plane y = 0)
+        z_B (dorsal)                        wing joint j_W (left wing: y_B > 0)
          ^                                     o---------> y_W (span, left wing)
          |       head                           \\
     <----+----x_B                                \\ x_W = -x_B at rest (leading edge
@@ -25,8 +25,9 @@ Generalised coordinates q = [x, z, th_t, th_a, beta, eta, th] (m, m, rad x 5):
   R_W = R_B R_x(beta) R_z(-eta) R_y(-th): beta > 0 raises the tip, eta > 0 moves the tip
   forward (towards the head), th > 0 raises the leading edge (nose-up feathering). The right
   wing is the mirror image (y -> -y) and moves with the same angles.
-Each link frame's origin is its joint (the thorax: its centre of mass); the wing frame W has
-x_W aft along the root chord from the root leading edge at the joint, y_W along the span.
+Each link frame's origin is its joint (the thorax: its centre of mass). At rest every link
+frame is parallel to B. The wing lies in its x_W-y_W plane, the root leading edge at the
+joint, the chord running aft (-x_W) and the span along +y_W.
 
 Because the model and its motion are mirror-symmetric, the right wing contributes to M, h
 and the generalised forces exactly what the left one does: it is counted twice.

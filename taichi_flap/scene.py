@@ -182,15 +182,28 @@ def _merge(a: dict, b: dict) -> dict:
     return out
 
 
-def parse(data: dict, file: str = "<scene>") -> WingScene:
-    """Validate a scene mapping; see docs/scenes.md for every key and default."""
+def parse(data: dict, file: str = "<scene>"):
+    """Validate a scene mapping (a WingScene or a flight.ButterflyScene); see docs/scenes.md
+    for every key and default."""
     r = _Reader(file)
-    r.only(data, "", {"name", "model", "fluid", "wing", "motion", "time", "wake", "arch"})
+    model = r.choice(data, "model", ("wing", "butterfly"))
+    if model == "butterfly":
+        return _parse_butterfly(data, r)
+    return _parse_wing(data, r)
+
+
+def _name(data: dict, r: _Reader) -> str:
     name = r.text(data, "name")
     if not _NAME.fullmatch(name):
         r.fail("name", "expected letters, digits, '.', '_' or '-' (it names the output folder), "
                        f"got {_short(name)}")
-    model = r.choice(data, "model", ("wing",))
+    return name
+
+
+def _parse_wing(data: dict, r: _Reader) -> WingScene:
+    file = r.file
+    r.only(data, "", {"name", "model", "fluid", "wing", "motion", "time", "wake", "arch"})
+    name = _name(data, r)
     arch = r.choice(data, "arch", ("cpu", "gpu"), default="cpu")
     fluid = r.section(data, "fluid", {"density", "speed"})
     rho = r.num(fluid, "fluid.density", default=1.225, lo=0.0, lo_open=True)
@@ -285,3 +298,96 @@ def parse(data: dict, file: str = "<scene>") -> WingScene:
                      ns=ns, spacing=spacing, symmetric=symmetric, motion=motion, dt=dt,
                      duration=duration, free_wake=free, shed_every=shed_every, wake_rows=rows,
                      core_radius=core, shed_offset=offset, arch=arch, raw=data)
+
+
+def _fourier(r: _Reader, d, key: str, period: float):
+    from .trajectory import Fourier
+
+    if not isinstance(d, dict):
+        r.fail(key, "expected a mapping with mean, cos and sin (degrees)")
+    r.only(d, key, {"mean", "cos", "sin"})
+    mean = r.num(d, f"{key}.mean", default=0.0)
+    series = []
+    for part in ("cos", "sin"):
+        v = d.get(part, [])
+        if not isinstance(v, list):
+            r.fail(f"{key}.{part}", "expected a list of amplitudes in degrees (harmonics 1, 2, ...)")
+        series.append(tuple(math.radians(r.num({f"{part}[{i}]": x}, f"{key}.{part}[{i}]"))
+                            for i, x in enumerate(v)))
+    return Fourier(math.radians(mean), series[0], series[1], period)
+
+
+def _parse_butterfly(data: dict, r: _Reader):
+    from . import butterfly, multibody
+    from .flight import JOINTS, ButterflyScene
+
+    r.only(data, "", {"name", "model", "preset", "mode", "fluid", "body", "wing", "kinematics",
+                      "thorax", "time", "wake", "arch"})
+    name = _name(data, r)
+    arch = r.choice(data, "arch", ("cpu", "gpu"), default="cpu")
+    r.choice(data, "preset", ("parantica_sita",), default="parantica_sita")
+    mode = r.choice(data, "mode", ("tethered", "free"))
+    fluid = r.section(data, "fluid", {"density", "speed", "kinematic_viscosity"})
+    rho = r.num(fluid, "fluid.density", default=1.225, lo=0.0, lo_open=True)
+    speed = r.num(fluid, "fluid.speed", default=0.0, lo=0.0)
+    if mode == "tethered" and speed <= 0.0:
+        r.fail("fluid.speed", "expected a mainstream speed > 0 for a tethered run")
+    nu = r.num(fluid, "fluid.kinematic_viscosity", default=1.5e-5, lo=0.0, lo_open=True)
+    body = r.section(data, "body", {"thorax_mass", "abdomen_mass", "wing_mass", "gravity"},
+                     required=False)
+    model = butterfly.parantica_sita(g=r.num(body, "body.gravity", default=9.80665, lo=0.0))
+    masses = {}
+    for key, link in (("thorax_mass", model.thorax), ("abdomen_mass", model.abdomen),
+                      ("wing_mass", model.wing)):
+        masses[key] = r.num(body, f"body.{key}", default=link.mass, lo=0.0, lo_open=True)
+    # a changed mass scales that link's inertia with it (same shape)
+    scale = lambda link, m: multibody.Link(m, link.com, link.inertia * (m / link.mass))
+    model = multibody.Model(scale(model.thorax, masses["thorax_mass"]),
+                            scale(model.abdomen, masses["abdomen_mass"]),
+                            scale(model.wing, masses["wing_mass"]),
+                            model.hinge_A, model.joint_W, model.g)
+    w = r.section(data, "wing", {"panels"}, required=False)
+    pan = r.section(w, "wing.panels", {"chordwise", "spanwise", "spacing"}, required=False)
+    nc = r.num(pan, "wing.panels.chordwise", default=4, lo=1, integer=True)
+    ns = r.num(pan, "wing.panels.spanwise", default=10, lo=1, integer=True)
+    spacing = r.choice(pan, "wing.panels.spacing", ("uniform", "cosine"), default="uniform")
+    if nc * ns > MAX_PANELS:
+        r.fail("wing.panels", f"expected at most {MAX_PANELS} panels, got {nc} x {ns}")
+    kin = r.section(data, "kinematics", {"period", "joints"})
+    period = r.num(kin, "kinematics.period", lo=0.0, lo_open=True)
+    jd = kin.get("joints")
+    if not isinstance(jd, dict):
+        r.fail("kinematics.joints", f"expected a mapping of {', '.join(JOINTS)}")
+    for k in jd:
+        if k not in JOINTS:
+            r.fail(f"kinematics.joints.{k}", f"unknown joint (expected one of: {', '.join(JOINTS)})")
+    joints = {j: _fourier(r, jd.get(j, {}), f"kinematics.joints.{j}", period) for j in JOINTS}
+    th = r.section(data, "thorax", {"x", "z", "pitch_deg", "xd", "zd", "pitch_rate_deg"},
+                   required=False)
+    thorax = (r.num(th, "thorax.x", default=0.0), r.num(th, "thorax.z", default=0.0),
+              math.radians(r.num(th, "thorax.pitch_deg", default=0.0, lo=-180.0, hi=180.0)))
+    rates = (r.num(th, "thorax.xd", default=0.0), r.num(th, "thorax.zd", default=0.0),
+             math.radians(r.num(th, "thorax.pitch_rate_deg", default=0.0)))
+    tm = r.section(data, "time", {"steps_per_period", "periods", "warmup_periods"},
+                   required=False)
+    spp = r.num(tm, "time.steps_per_period", default=1000, lo=1, integer=True)
+    periods = r.num(tm, "time.periods", default=1, lo=1, integer=True)
+    warm = r.num(tm, "time.warmup_periods", default=2, lo=0, integer=True)
+    if (periods + warm) * spp > MAX_STEPS:
+        r.fail("time", f"expected at most {MAX_STEPS} steps in all")
+    wk = r.section(data, "wake", {"shed_per_period", "periods", "core_radius", "shed_offset"},
+                   required=False)
+    shed = r.num(wk, "wake.shed_per_period", default=20, lo=1, integer=True)
+    if spp % shed:
+        r.fail("wake.shed_per_period", f"the step T/{spp} must divide the shedding interval "
+                                       f"T/{shed} (steps_per_period a multiple of it)")
+    wake_periods = r.num(wk, "wake.periods", default=2.0, lo=0.0, lo_open=True)
+    pf = butterfly.planform()
+    core = r.num(wk, "wake.core_radius", default=0.01 * pf.mean_chord, lo=0.0, lo_open=True)
+    offset = r.num(wk, "wake.shed_offset", default=0.25, lo=0.0, lo_open=True, hi=1.0)
+    return ButterflyScene(
+        name=name, file=r.file, mode=mode, model=model, planform=pf, nc=nc, ns=ns,
+        spacing=spacing, density=rho, speed=speed, viscosity=nu, joints=joints, period=period,
+        steps_per_period=spp, periods=periods, warmup_periods=warm, shed_per_period=shed,
+        wake_periods=wake_periods, core_radius=core, shed_offset=offset, thorax=thorax,
+        thorax_rates=rates, arch=arch, raw=data)

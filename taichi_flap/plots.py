@@ -1,0 +1,70 @@
+"""Figures of a butterfly run (matplotlib, offscreen): like the paper's Fig. 5 (tethered:
+joint angles and the sensor's L, D, M over the last period, total beside aerodynamic) and
+Figs. 7-8 (free flight: side view of the thorax path with the body and wings drawn at
+intervals). Reads a run's arrays; knows nothing of Taichi."""
+from __future__ import annotations
+
+import io
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import multibody as mb  # noqa: E402
+from .output import atomic_write  # noqa: E402
+
+
+def _save(fig, path):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    atomic_write(path, buf.getvalue())
+
+
+def write_flight_figures(outdir, run) -> None:
+    sc, tb = run.scene, run.table
+    idx = {c: i for i, c in enumerate(run.columns)}
+    t = tb[:, idx["t"]]
+    if sc.mode == "tethered":
+        m = min(sc.steps_per_period + 1, tb.shape[0])
+        sel = slice(tb.shape[0] - m, tb.shape[0])
+        fig, ax = plt.subplots(4, 1, figsize=(6.4, 8.4), sharex=True)
+        for name, label in (("th_a", r"$\theta_a$"), ("beta", r"$\beta$"), ("eta", r"$\eta$"),
+                            ("th", r"$\theta$")):
+            ax[0].plot(t[sel], np.degrees(tb[sel, idx[name]]), label=label)
+        ax[0].set_ylabel("joint angle, deg")
+        ax[0].legend(ncol=4, fontsize=8)
+        for a, (k, unit, f) in zip(ax[1:], (("L", "mN", 1e3), ("D", "mN", 1e3),
+                                            ("M", "mN m", 1e3))):
+            a.plot(t[sel], f * tb[sel, idx[k]], label="total")
+            a.plot(t[sel], f * tb[sel, idx[k + "_aero"]], "--", label="aerodynamic")
+            a.axhline(0.0, color="0.7", lw=0.5)
+            a.set_ylabel(f"{k}, {unit}")
+            a.legend(fontsize=8)
+        ax[-1].set_xlabel("t, s")
+        fig.suptitle(f"{sc.name}: tethered, U = {sc.speed} m/s (like Fig. 5)")
+        _save(fig, outdir / "tethered.png")
+        return
+    fig, ax = plt.subplots(figsize=(8.0, 4.2))
+    ax.plot(tb[:, idx["x"]], tb[:, idx["z"]], "k-", lw=0.8, label="thorax centre")
+    every = max(1, sc.steps_per_period // 8)
+    span = sc.planform.semispan
+    for n in range(0, tb.shape[0], every):
+        q = np.array([tb[n, idx[c]] for c in ("x", "z", "th_t", "th_a", "beta", "eta", "th")])
+        P = mb.poses(sc.model, q)
+        head = P.p_B + P.R_B @ np.array([7.5e-3, 0, 0])
+        tail = P.p_A + P.R_A @ np.array([-20e-3, 0, 0])
+        ax.plot([head[0], P.p_A[0], tail[0]], [head[2], P.p_A[2], tail[2]], "b-", lw=1.5)
+        tip = P.p_W + P.R_W @ np.array([0.0, span, 0.0])
+        te = P.p_W + P.R_W @ np.array([-sc.planform.chord(0.0), 0.0, 0.0])
+        ax.plot([P.p_W[0], tip[0]], [P.p_W[2], tip[2]], "r-", lw=1.0)
+        ax.plot([P.p_W[0], te[0]], [P.p_W[2], te[2]], "r:", lw=0.8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x, m")
+    ax.set_ylabel("z, m")
+    ax.set_title(f"{sc.name}: free flight, side view (like Figs. 7-8); "
+                 f"body blue, wing span red, root chord dotted")
+    _save(fig, outdir / "free_flight.png")
