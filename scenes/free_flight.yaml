@@ -1,6 +1,8 @@
 # Free flight (section 3.2): the searched joint trajectories are not published; these are
 # reconstructions: beta peaking near 90 deg with its bottom near -60 deg (the same 57 %
-# downstroke), th_a from +60 to -60 deg out of phase with beta, feathering as when tethered.
+# downstroke), th_a from +60 to -60 deg out of phase with beta, feathering from -10 to +20 deg
+# in phase with beta (with the tethered phase the root's trailing edge would swing through
+# the half model's mirror plane at the bottom of this larger stroke).
 # The thorax starts level-ish at 1 m/s; two warm-up periods with the thorax moving at that
 # velocity form the wake, then it is released. Without a periodic-orbit search the model is
 # not trimmed, and the paper finds its flight unstable: expect it to drift within a few periods.
@@ -18,7 +20,7 @@ kinematics:
            sin: [16.972, -5.493, -0.559, -0.193, -0.211]}
     th_a: {mean: 0.0, cos: [-60.0]}
     eta: {mean: 0.0, cos: [0.0, 2.0]}
-    th: {mean: 5.0, sin: [-15.0]}
+    th: {mean: 5.0, cos: [15.0]}
 thorax: {x: 0.0, z: 0.0, pitch_deg: 20.0, xd: 1.0, zd: 0.0}
 time: {steps_per_period: 1000, periods: 3, warmup_periods: 2}
 wake: {shed_per_period: 20, periods: 2}

@@ -162,8 +162,9 @@ def run(sc: ButterflyScene, progress=None) -> FlightRun:
     n_rec = sc.periods * sc.steps_per_period + 1
     cols = COLUMNS_COMMON + (COLUMNS_TETHERED if sc.mode == "tethered" else ())
     table = np.zeros((n_rec, len(cols)))
-    held = np.array([False, False, False, True, True, True, True])
-    free_rec = held if sc.mode == "free" else np.zeros(mb.NQ, bool)
+    # free flight releases the thorax (eq. 5: tau_cont1 = 0); the joints stay prescribed
+    thorax_free = np.array([True, True, True, False, False, False, False])
+    free_rec = thorax_free if sc.mode == "free" else np.zeros(mb.NQ, bool)
     v0 = np.array(sc.thorax_rates)
     q = np.zeros(mb.NQ)
     qd = np.zeros(mb.NQ)

@@ -328,7 +328,7 @@ def _parse_butterfly(data: dict, r: _Reader):
     r.choice(data, "preset", ("parantica_sita",), default="parantica_sita")
     mode = r.choice(data, "mode", ("tethered", "free"))
     fluid = r.section(data, "fluid", {"density", "speed", "kinematic_viscosity"})
-    rho = r.num(fluid, "fluid.density", default=1.225, lo=0.0, lo_open=True)
+    rho = r.num(fluid, "fluid.density", default=1.225, lo=0.0)      # 0: a run in vacuum
     speed = r.num(fluid, "fluid.speed", default=0.0, lo=0.0)
     if mode == "tethered" and speed <= 0.0:
         r.fail("fluid.speed", "expected a mainstream speed > 0 for a tethered run")

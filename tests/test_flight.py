@@ -1,0 +1,112 @@
+"""The butterfly runs (taichi_flap/flight.py, butterfly.py, trajectory.py): the shipped scenes
+end to end (shortened in time, same physics), the sensor without air, the preset's numbers
+and scene errors."""
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import SCENES
+from taichi_flap import butterfly, cli, flight, scene, trajectory
+
+SHORT = {"time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1}}
+
+
+def test_preset_matches_table_1():
+    """Table 1 of the paper: total mass 0.238 g, one wing of 1.18e-3 m^2 reaching
+    y_tip = 0.049 m from the body axis (AR = (2 y_tip)^2 / (2 S_W) = 4.07); the wing plate's
+    inertia obeys the perpendicular-axis theorem I_zz = I_xx + I_yy."""
+    m = butterfly.parantica_sita()
+    pf = butterfly.planform()
+    assert m.total_mass == pytest.approx(0.238e-3, rel=1e-12)
+    assert pf.half_area == pytest.approx(1.18e-3, rel=1e-12)
+    assert pf.semispan + butterfly.JOINT_W[1] == pytest.approx(0.049, rel=1e-12)
+    assert (2 * 0.049) ** 2 / (2 * pf.half_area) == pytest.approx(4.068, abs=2e-3)
+    I = m.wing.inertia
+    assert I[2, 2] == pytest.approx(I[0, 0] + I[1, 1], rel=1e-9)
+
+
+def test_fourier_trajectory_derivatives_are_analytic():
+    f = trajectory.Fourier(0.1, (0.3, -0.05), (0.2, 0.01), 0.096)
+    t, h = 0.031, 1e-6
+    a0, ad, add = f(t)
+    assert ad == pytest.approx((f(t + h)[0] - f(t - h)[0]) / (2 * h), rel=1e-7)
+    assert add == pytest.approx((f(t + h)[1] - f(t - h)[1]) / (2 * h), rel=1e-6)
+
+
+def test_warped_stroke_has_the_papers_extremes_and_reversal():
+    """beta: top 60 deg at t = 0, bottom -20 deg at the reversal t = 0.055 s of T = 0.096 s."""
+    f = butterfly.warped_cosine(60.0, -20.0, 0.096, 0.055)
+    lo, hi = f.extremes()
+    assert math.degrees(hi) == pytest.approx(60.0, abs=0.1)
+    assert math.degrees(lo) == pytest.approx(-20.0, abs=0.1)
+    t = np.linspace(0, 0.096, 961)
+    assert t[np.argmin([f(x)[0] for x in t])] == pytest.approx(0.055, abs=1e-3)
+
+
+def test_tethered_scene_runs_and_writes_its_outputs(tmp_path):
+    """scenes/tethered.yaml with 100 steps a period (instead of 1000) and one warm-up period:
+    finite sensor readings, the summary's means, and the figure."""
+    p = tmp_path / "tethered.yaml"
+    d = yaml.safe_load((SCENES / "tethered.yaml").read_text())
+    d["time"] = SHORT["time"]
+    p.write_text(yaml.safe_dump(d))
+    out = tmp_path / "out"
+    assert cli.main(["run", str(p), "-o", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["error"] is None
+    for k in ("mean_L", "mean_D", "mean_M", "aero_mean_L", "aero_mean_D", "aero_mean_M",
+              "inertial_peak_fraction_L"):
+        assert math.isfinite(s[k])
+    assert 0.0 < s["inertial_peak_fraction_L"] < 1.0
+    assert (out / "tethered.png").stat().st_size > 10_000
+    header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert {"beta", "L", "D", "M", "L_aero"} <= set(header)
+
+
+def test_free_flight_scene_runs_and_records_the_thorax(tmp_path):
+    p = tmp_path / "free.yaml"
+    d = yaml.safe_load((SCENES / "free_flight.yaml").read_text())
+    d["time"] = {"steps_per_period": 100, "periods": 2, "warmup_periods": 1}
+    p.write_text(yaml.safe_dump(d))
+    out = tmp_path / "out"
+    assert cli.main(["run", str(p), "-o", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["error"] is None and len(s["period_states"]) == 3
+    tb = np.genfromtxt(out / "timeseries.csv", delimiter=",", names=True)
+    assert np.all(np.isfinite(tb["x"])) and tb["x"][-1] > tb["x"][0]     # it moves forward
+    # released: the thorax is no longer held at its starting velocity and attitude
+    assert np.ptp(tb["zd"]) > 0.05 and np.ptp(tb["th_t"]) > 1e-3
+    assert (out / "free_flight.png").stat().st_size > 10_000
+
+
+def test_tethered_in_vacuum_reads_pure_inertia_with_zero_mean():
+    """With the air density at zero the aerodynamic parts vanish and the sensor reads the
+    inertia of the flapping only; over a period of periodic motion the body's momentum
+    returns to its start, so the mean inertial force is zero (to the integrator's accuracy)."""
+    sc = scene.load(SCENES / "tethered.yaml", {**SHORT, "fluid": {"density": 0.0}})
+    run = flight.run(sc)
+    idx = {c: i for i, c in enumerate(run.columns)}
+    tb = run.table
+    assert np.all(tb[:, idx["L_aero"]] == 0.0) and np.all(tb[:, idx["D_aero"]] == 0.0)
+    L = tb[:-1, idx["L"]]
+    assert np.max(np.abs(L)) > 0.0
+    assert abs(L.mean()) < 1e-3 * np.max(np.abs(L))
+
+
+@pytest.mark.parametrize("change,key", [
+    ({"kinematics": {"joints": {"wobble": {"mean": 1.0}}}}, "kinematics.joints.wobble"),
+    ({"body": {"wing_mass": -1.0e-5}}, "body.wing_mass"),
+    ({"kinematics": {"period": 0.0}}, "kinematics.period"),
+    ({"wake": {"shed_per_period": 30}}, "wake.shed_per_period"),
+])
+def test_scene_errors(tmp_path, capsys, change, key):
+    d = yaml.safe_load((SCENES / "tethered.yaml").read_text())
+    d = scene._merge(d, change)
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(d))
+    assert cli.main(["run", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert key in err and str(p) in err and len(err.strip().splitlines()) == 1
