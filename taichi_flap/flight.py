@@ -128,9 +128,9 @@ class Coupled:
         # both wings: the right one adds the same generalised force in planar coordinates
         tau_air = 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
                                                  loads.moment_panel.sum(axis=1))
-        M, h = mb.dynamics(self.sc.model, q, qd)
-        _, h_nograv = mb.dynamics(self.sc.model, q, qd, gravity=False)
-        qdd, tau = mb.solve_partitioned(M, h - tau_air, free, qdd_p, np.zeros(mb.NQ))
+        M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd)
+        qdd, tau = mb.solve_partitioned(M, h_nograv + h_grav - tau_air, free, qdd_p,
+                                        np.zeros(mb.NQ))
         if not np.all(np.isfinite(qdd)):
             raise NumericalError(self.vl.steps, t, "non-finite acceleration")
         if keep:

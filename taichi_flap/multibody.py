@@ -44,6 +44,12 @@ NAMES = ("x", "z", "th_t", "th_a", "beta", "eta", "th")
 _EX, _EY, _EZ = np.eye(3)
 
 
+def _cross(a, b):
+    """Cross product of two 3-vectors (np.cross costs ten times more at this size)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
 def rot_x(a):
     c, s = np.cos(a), np.sin(a)
     return np.array([[1, 0, 0], [0, c, -s], [0, s, c]], dtype=np.result_type(a, float))
@@ -126,11 +132,15 @@ def point_jacobian(P: Poses, link: str, r) -> np.ndarray:
     J = np.zeros((3, NQ))
     J[:, X] = _EX
     J[:, Z] = _EZ
-    J[:, TH_T] = np.cross(-_EY, r - P.p_B)
+    d = r - P.p_B
+    J[:, TH_T] = (-d[2], 0.0, d[0])                   # -e_y x d
     if link == "A":
-        J[:, TH_A] = np.cross(_EY, r - P.p_A)
+        d = r - P.p_A
+        J[:, TH_A] = (d[2], 0.0, -d[0])               # e_y x d
     elif link == "W":
-        J[:, BETA:] = np.cross(P.u_W.T, r - P.p_W).T
+        d = r - P.p_W
+        for k in range(3):
+            J[:, BETA + k] = _cross(P.u_W[:, k], d)
     return J
 
 
@@ -149,17 +159,17 @@ def _bias(P: Poses, qd):
     """Angular velocities and the accelerations at zero qdd ("bias") of the three moving
     frames: (omega, alpha_bias, a_bias of the link origin) for B, A, W, all in I."""
     w_B = -qd[TH_T] * _EY
-    a_origin_A = np.cross(w_B, np.cross(w_B, P.p_A - P.p_B))
-    a_origin_W = np.cross(w_B, np.cross(w_B, P.p_W - P.p_B))
+    a_origin_A = _cross(w_B, _cross(w_B, P.p_A - P.p_B))
+    a_origin_W = _cross(w_B, _cross(w_B, P.p_W - P.p_B))
     w_A = w_B + qd[TH_A] * _EY
-    alpha_A = np.cross(w_B, qd[TH_A] * _EY)
+    alpha_A = _cross(w_B, qd[TH_A] * _EY)
     # wing: each joint axis is fixed in the frame before it (beta in B, eta in 1, th in 2)
     w1 = w_B + qd[BETA] * P.u_W[:, 0]
-    alpha = np.cross(w_B, qd[BETA] * P.u_W[:, 0])
+    alpha = _cross(w_B, qd[BETA] * P.u_W[:, 0])
     w2 = w1 + qd[ETA] * P.u_W[:, 1]
-    alpha = alpha + np.cross(w1, qd[ETA] * P.u_W[:, 1])
+    alpha = alpha + _cross(w1, qd[ETA] * P.u_W[:, 1])
     w_W = w2 + qd[TH] * P.u_W[:, 2]
-    alpha_W = alpha + np.cross(w2, qd[TH] * P.u_W[:, 2])
+    alpha_W = alpha + _cross(w2, qd[TH] * P.u_W[:, 2])
     return ((w_B, np.zeros(3), np.zeros(3)), (w_A, alpha_A, a_origin_A),
             (w_W, alpha_W, a_origin_W))
 
@@ -171,29 +181,37 @@ def _links(model: Model, P: Poses):
             ("W", model.wing, P.R_W, P.p_W, P.c_W, 2.0))
 
 
-def dynamics(model: Model, q, qd, gravity: bool = True):
-    """M (7, 7) and h (7,) of M qdd + h = tau for the whole butterfly, without the air.
+def dynamics_parts(model: Model, q, qd):
+    """(M (7, 7), h_inertial (7,), h_gravity (7,)): the mass matrix, the Coriolis and
+    centrifugal part of h and its gravity part dV/dq (eq. 2), for the whole butterfly.
 
-    h collects the Coriolis and centrifugal terms and gravity (eq. 2), computed by projecting
-    the Newton-Euler bias forces of every link on its Jacobians:
-    h = sum_L J_v^T m a_bias + J_w^T (I alpha_bias + omega x I omega) + dV/dq.
+    h_inertial projects the Newton-Euler bias forces of every link on its Jacobians:
+    sum_L J_v^T m a_bias + J_w^T (I alpha_bias + omega x I omega), a_bias and alpha_bias the
+    accelerations at qdd = 0.
     """
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     P = poses(model, q)
     M = np.zeros((NQ, NQ))
     h = np.zeros(NQ)
+    grav = np.zeros(NQ)
     for (name, link, R, origin, com, k), (w, alpha, a0) in zip(_links(model, P), _bias(P, qd)):
         Jv = point_jacobian(P, name, com)
         Jw = angular_jacobian(P, name)
         I_w = R @ link.inertia @ R.T
         M += k * (link.mass * Jv.T @ Jv + Jw.T @ I_w @ Jw)
         d = com - origin
-        a_bias = a0 + np.cross(alpha, d) + np.cross(w, np.cross(w, d))
-        h += k * (link.mass * Jv.T @ a_bias + Jw.T @ (I_w @ alpha + np.cross(w, I_w @ w)))
-        if gravity:
-            h += k * link.mass * model.g * Jv[2]
-    return M, h
+        a_bias = a0 + _cross(alpha, d) + _cross(w, _cross(w, d))
+        h += k * (link.mass * Jv.T @ a_bias + Jw.T @ (I_w @ alpha + _cross(w, I_w @ w)))
+        grav += k * link.mass * model.g * Jv[2]
+    return M, h, grav
+
+
+def dynamics(model: Model, q, qd, gravity: bool = True):
+    """M (7, 7) and h (7,) of M qdd + h = tau for the whole butterfly, without the air
+    (h = h_inertial + dV/dq, or h_inertial alone with gravity=False)."""
+    M, h, grav = dynamics_parts(model, q, qd)
+    return M, (h + grav if gravity else h)
 
 
 def energy(model: Model, q, qd, gravity: bool = True) -> float:
@@ -221,7 +239,7 @@ def wrench_to_generalised(P: Poses, link: str, force, moment_O) -> np.ndarray:
     with o the link origin and M_o = moment_O - o x F (exact for a rigid link)."""
     origin = {"B": P.p_B, "A": P.p_A, "W": P.p_W}[link]
     F = np.asarray(force, dtype=float)
-    M_o = np.asarray(moment_O, dtype=float) - np.cross(origin, F)
+    M_o = np.asarray(moment_O, dtype=float) - _cross(origin, F)
     return point_jacobian(P, link, origin).T @ F + angular_jacobian(P, link).T @ M_o
 
 
