@@ -226,7 +226,7 @@ def dimensionless(sc: ButterflyScene) -> dict:
     return {"C_beta_deg": math.degrees(c_beta), "mean_tip_speed": mean_tip,
             "max_tip_speed": 2.0 * math.pi * c_beta * f * y, "Re": mean_tip * y / sc.viscosity,
             "St": mean_tip / sc.speed if sc.speed > 0 else None,
-            "Fr": 4.0 * c_beta * f * math.sqrt(y / sc.model.g)}
+            "Fr": 4.0 * c_beta * f * math.sqrt(y / sc.model.g) if sc.model.g > 0 else None}
 
 
 def summarise(sc, table, cols, wall, error) -> dict:
