@@ -104,7 +104,7 @@ class Coupled:
         self.pending = None            # loads of the last evaluation at the committed time
         self.last = {}
 
-    def prescribed(self, t, q, qd, free):
+    def prescribed(self, t, q, qd):
         """q, qd with the prescribed coordinates set from the trajectories at t; qdd for them."""
         q, qd = q.copy(), qd.copy()
         qdd = np.zeros(mb.NQ)
@@ -114,7 +114,7 @@ class Coupled:
 
     def accel(self, t, q, qd, free, keep: bool):
         """qdd (7,) at (t, q, qd); keep=True stores the loads for the next commit."""
-        q, qd, qdd_p = self.prescribed(t, q, qd, free)
+        q, qd, qdd_p = self.prescribed(t, q, qd)
         P = mb.poses(self.sc.model, q)
         X = P.p_W[:, None, None] + np.einsum("ab,bij->aij", P.R_W, self.X_W)
         v_o = mb.point_jacobian(P, "W", P.p_W) @ qd
@@ -129,14 +129,13 @@ class Coupled:
         tau_air = 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
                                                  loads.moment_panel.sum(axis=1))
         M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd)
-        qdd, tau = mb.solve_partitioned(M, h_nograv + h_grav - tau_air, free, qdd_p,
-                                        np.zeros(mb.NQ))
+        qdd, _ = mb.solve_partitioned(M, h_nograv + h_grav - tau_air, free, qdd_p,
+                                      np.zeros(mb.NQ))
         if not np.all(np.isfinite(qdd)):
             raise NumericalError(self.vl.steps, t, "non-finite acceleration")
         if keep:
             self.pending = loads
-            self.last = dict(q=q, qd=qd, qdd=qdd, tau=tau, tau_air=tau_air, M=M,
-                             h_inertial=h_nograv)
+            self.last = dict(q=q, qd=qd, qdd=qdd, tau_air=tau_air, M=M, h_inertial=h_nograv)
         return qdd
 
     def commit(self):
