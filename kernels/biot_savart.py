@@ -66,31 +66,11 @@ def segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4):
     return k * cx, k * cy, k * cz
 
 
-@ti.kernel
-def velocity_at_points(
-    pts: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    n_pts: ti.i32,
-    seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    n_seg: ti.i32,
-    rc4: ti.f64,
-    symmetric: ti.i32,
-    out: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    partial: ti.types.ndarray(dtype=ti.f64, ndim=3),
-):
-    """out[:, i] = velocity at pts[:, i] induced by segments 0..n_seg-1 (and their images).
-
-    pts: (3, >= n_pts) points in the aero frame, m. seg_a, seg_b: (3, >= n_seg) segment ends;
-    seg_g: (>= n_seg,) circulation, m^2/s. out: (3, >= n_pts), m/s, overwritten.
-    symmetric != 0 adds the image system in the plane y = 0.
-
-    The parallel loop runs over (point, chunk of segments) pairs: with few points (a wing's
-    collocation points) a loop over points alone kept one core idle (measured: half the rate
-    at 52 points), so below FEW_POINTS points the segments are split into up to MAX_CHUNKS
-    chunks. The chunk sums go to the scratch ``partial`` (MAX_CHUNKS, 3, FEW_POINTS) and are
-    added in a fixed order, so that results are the same bit for bit from run to run.
-    """
+@ti.func
+def velocity_loops(pts: ti.template(), n_pts, seg_a: ti.template(), seg_b: ti.template(),
+                   seg_g: ti.template(), n_seg, rc4, symmetric, out: ti.template(),
+                   partial: ti.template()):
+    """The loops of velocity_at_points, to be called at a kernel's top level."""
     n_chunk = 1
     if n_pts < FEW_POINTS:
         n_chunk = ti.max(1, ti.min(FEW_POINTS // ti.max(n_pts, 1), n_seg // 256, MAX_CHUNKS))
@@ -142,3 +122,31 @@ def velocity_at_points(
                 for c in range(n_chunk):
                     acc += partial[c, k, i]
                 out[k, i] = acc * FOUR_PI_INV
+
+
+@ti.kernel
+def velocity_at_points(
+    pts: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    n_pts: ti.i32,
+    seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    n_seg: ti.i32,
+    rc4: ti.f64,
+    symmetric: ti.i32,
+    out: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    partial: ti.types.ndarray(dtype=ti.f64, ndim=3),
+):
+    """out[:, i] = velocity at pts[:, i] induced by segments 0..n_seg-1 (and their images).
+
+    pts: (3, >= n_pts) points in the aero frame, m. seg_a, seg_b: (3, >= n_seg) segment ends;
+    seg_g: (>= n_seg,) circulation, m^2/s. out: (3, >= n_pts), m/s, overwritten.
+    symmetric != 0 adds the image system in the plane y = 0.
+
+    The parallel loop runs over (point, chunk of segments) pairs: with few points (a wing's
+    collocation points) a loop over points alone kept one core idle (measured: half the rate
+    at 52 points), so below FEW_POINTS points the segments are split into up to MAX_CHUNKS
+    chunks. The chunk sums go to the scratch ``partial`` (MAX_CHUNKS, 3, FEW_POINTS) and are
+    added in a fixed order, so that results are the same bit for bit from run to run.
+    """
+    velocity_loops(pts, n_pts, seg_a, seg_b, seg_g, n_seg, rc4, symmetric, out, partial)

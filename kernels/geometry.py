@@ -18,20 +18,11 @@ Ring (i, j) is traversed X[i,j] -> X[i,j+1] -> X[i+1,j+1] -> X[i+1,j] (leading s
 import taichi as ti
 
 
-@ti.kernel
-def panel_geometry(
-    X: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    Xd: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    s_frac: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    ring_d: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    colloc: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    colloc_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    normal: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    area: ti.types.ndarray(dtype=ti.f64, ndim=1),
-):
-    """Fill ring vertices/velocities (3, nc+1, ns+1) and per-panel collocation point and its
-    velocity, unit normal (3, nc*ns, panel p = i*ns + j) and area (nc*ns,) from X, Xd."""
+@ti.func
+def geometry_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(), ring: ti.template(),
+                   ring_d: ti.template(), colloc: ti.template(), colloc_d: ti.template(),
+                   normal: ti.template(), area: ti.template()):
+    """The loops of panel_geometry, to be called at a kernel's top level (they stay parallel)."""
     nc = X.shape[1] - 1
     ns = X.shape[2] - 1
     for i, j in ti.ndrange(nc + 1, ns + 1):
@@ -60,3 +51,20 @@ def panel_geometry(
         area[p] = 0.5 * nrm
         for k in ti.static(range(3)):
             normal[k, p] = c[k] / nrm
+
+
+@ti.kernel
+def panel_geometry(
+    X: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    Xd: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    s_frac: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    ring_d: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    colloc: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    colloc_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    normal: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    area: ti.types.ndarray(dtype=ti.f64, ndim=1),
+):
+    """Fill ring vertices/velocities (3, nc+1, ns+1) and per-panel collocation point and its
+    velocity, unit normal (3, nc*ns, panel p = i*ns + j) and area (nc*ns,) from X, Xd."""
+    geometry_loops(X, Xd, s_frac, ring, ring_d, colloc, colloc_d, normal, area)

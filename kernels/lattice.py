@@ -47,22 +47,11 @@ def _vertex(L, j, nc, ring: ti.template(), shed_line: ti.template(), wake_lines:
     return v
 
 
-@ti.kernel
-def build_segments(
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    gamma: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    shed_line: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    wake_lines: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    wake_gamma: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    r0: ti.i32,
-    r1: ti.i32,
-    seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1),
-):
-    """Write the segments of ring rows [r0, r1) into seg_a, seg_b (3, >=n) and seg_g (>=n,),
-    n = (r1-r0+1)*ns + (r1-r0)*(ns+1). ring: (3, nc+1, ns+1); gamma: (nc*ns,);
-    shed_line: (3, ns+1); wake_lines: (3, capacity, ns+1); wake_gamma: (capacity, ns)."""
+@ti.func
+def segment_loops(ring: ti.template(), gamma: ti.template(), shed_line: ti.template(),
+                  wake_lines: ti.template(), wake_gamma: ti.template(), r0, r1,
+                  seg_a: ti.template(), seg_b: ti.template(), seg_g: ti.template()):
+    """The loops of build_segments, to be called at a kernel's top level."""
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     nr = r1 - r0
@@ -86,6 +75,25 @@ def build_segments(
             seg_b[k, q] = b[k]
         seg_g[q] = (_row_gamma(r, j - 1, r0, r1, nc, ns, gamma, wake_gamma)
                     - _row_gamma(r, j, r0, r1, nc, ns, gamma, wake_gamma))
+
+
+@ti.kernel
+def build_segments(
+    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    gamma: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    shed_line: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    wake_lines: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    wake_gamma: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    r0: ti.i32,
+    r1: ti.i32,
+    seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1),
+):
+    """Write the segments of ring rows [r0, r1) into seg_a, seg_b (3, >=n) and seg_g (>=n,),
+    n = (r1-r0+1)*ns + (r1-r0)*(ns+1). ring: (3, nc+1, ns+1); gamma: (nc*ns,);
+    shed_line: (3, ns+1); wake_lines: (3, capacity, ns+1); wake_gamma: (capacity, ns)."""
+    segment_loops(ring, gamma, shed_line, wake_lines, wake_gamma, r0, r1, seg_a, seg_b, seg_g)
 
 
 def segment_count(n_rows: int, ns: int) -> int:

@@ -26,14 +26,10 @@ Midpoints: spanwise midpoint (L, j), L = 0..nc-1, has index L*ns + j; chordwise 
 import taichi as ti
 
 
-@ti.kernel
-def segment_midpoints(
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    ring_d: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    mid: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    mid_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
-):
-    """Midpoints (3, nc*ns + nc*(ns+1)) of the wing's bound segments and their velocities."""
+@ti.func
+def midpoint_loops(ring: ti.template(), ring_d: ti.template(), mid: ti.template(),
+                   mid_d: ti.template()):
+    """The loops of segment_midpoints, to be called at a kernel's top level."""
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     for L, j in ti.ndrange(nc, ns):
@@ -46,6 +42,17 @@ def segment_midpoints(
         for k in ti.static(range(3)):
             mid[k, q] = 0.5 * (ring[k, r, j] + ring[k, r + 1, j])
             mid_d[k, q] = 0.5 * (ring_d[k, r, j] + ring_d[k, r + 1, j])
+
+
+@ti.kernel
+def segment_midpoints(
+    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    ring_d: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    mid: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    mid_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
+):
+    """Midpoints (3, nc*ns + nc*(ns+1)) of the wing's bound segments and their velocities."""
+    midpoint_loops(ring, ring_d, mid, mid_d)
 
 
 @ti.func

@@ -44,7 +44,7 @@ import numpy as np
 
 from . import runtime
 from .errors import NumericalError
-from .kernels import biot_savart, geometry, influence, lattice, loads, wake
+from .kernels import biot_savart, fused, lattice, loads, wake
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
 
@@ -155,9 +155,12 @@ class VortexLattice:
                                self.seg_a, self.seg_b, self.seg_g)
         return lattice.segment_count(r1 - r0, self.ns)
 
-    def _velocity(self, pts, n_pts, n_seg, out):
-        biot_savart.velocity_at_points(pts, n_pts, self.seg_a, self.seg_b, self.seg_g, n_seg,
-                                       self.rc4, self.sym, out, self.partial)
+    def _lattice_velocity(self, ring, gamma, shed_line, r0: int, pts, n_pts: int, out) -> None:
+        """Velocity at pts[:, :n_pts] of ring rows [r0, nc+1+n_rows) and their images, one
+        launch (segments built into the segment arrays on the way)."""
+        fused.lattice_velocity(ring, gamma, shed_line, self.wake_lines, self.wake_gamma, r0,
+                               self.nc + 1 + self.n_rows, pts, n_pts, self.rc4, self.sym,
+                               self.seg_a, self.seg_b, self.seg_g, out, self.partial)
 
     # ------------------------------------------------------------------ the two operations
     def evaluate(self, X, Xd) -> AeroLoads:
@@ -169,23 +172,21 @@ class VortexLattice:
         X, Xd = self._check_grid(X), self._check_grid(Xd)
         nc, ns = self.nc, self.ns
         npan = nc * ns
-        geometry.panel_geometry(X, Xd, self.s_frac, self.ring, self.ring_d, self.colloc,
-                                self.colloc_d, self.normal, self.area)
         # the end of the nascent row (module docstring): f dt of the fluid's travel past the
         # TE, plus tau^2 / (2 T_shed) once tau = t - (last shedding + dt) has grown
-        te, te_d = self.ring[:, nc, :], self.ring_d[:, nc, :]
         cfg = self.cfg
         n = self.steps
         tau = 0.0 if n == 0 else (n - 1 - ((n - 1) // cfg.shed_every) * cfg.shed_every) * cfg.dt
         travel = cfg.shed_offset * cfg.dt + tau * tau / (2.0 * cfg.shed_every * cfg.dt)
-        np.copyto(self.shed_line, te + travel * (self.v_inf[:, None] - te_d))
-        influence.influence_matrix(self.ring, self.shed_line, self.colloc, self.normal,
-                                   self.rc4, self.sym, self.A)
+        # geometry, shed line, bound-segment midpoints and influence matrix: one launch
+        fused.prepare_wing(X, Xd, self.s_frac, self.v_inf, travel, self.rc4, self.sym, self.ring,
+                           self.ring_d, self.colloc, self.colloc_d, self.normal, self.area,
+                           self.mid, self.mid_d, self.shed_line, self.A)
         # wake-induced velocity at the collocation points (shed rows only; the nascent row
         # belongs to the unknowns through the matrix)
         if self.n_rows > 0:
-            n = self._segments(self.ring, self.gamma_prev, self.shed_line, nc + 1)
-            self._velocity(self.colloc, npan, n, self.u_col)
+            self._lattice_velocity(self.ring, self.gamma_prev, self.shed_line, nc + 1,
+                                   self.colloc, npan, self.u_col)
         else:
             self.u_col.fill(0.0)
         # no normal flow through the wing: A gamma = -(v_inf - v_motion + v_wake) . n
@@ -199,9 +200,8 @@ class VortexLattice:
         except np.linalg.LinAlgError as exc:
             raise NumericalError(self.steps, t, f"singular influence matrix ({exc})") from None
         # loads: velocity at the bound segments' midpoints due to everything
-        n = self._segments(self.ring, gamma, self.shed_line, 0)
-        loads.segment_midpoints(self.ring, self.ring_d, self.mid, self.mid_d)
-        self._velocity(self.mid, self.mid.shape[1], n, self.u_mid)
+        self._lattice_velocity(self.ring, gamma, self.shed_line, 0, self.mid, self.mid.shape[1],
+                               self.u_mid)
         fp = np.zeros((3, npan))
         mp = np.zeros((3, npan))
         loads.panel_loads(X, self.ring, self.mid, self.mid_d, self.u_mid, self.v_inf, gamma,
@@ -228,9 +228,9 @@ class VortexLattice:
         if n_step % cfg.shed_every == 0:
             self._shed(result)
             if cfg.free_wake:
-                n = self._segments(result.ring, result.gamma, result.shed_line, 0)
                 npts = self.n_rows * (ns + 1)
-                self._velocity(flat, npts, n, self.u_wake)
+                self._lattice_velocity(result.ring, result.gamma, result.shed_line, 0, flat, npts,
+                                       self.u_wake)
                 if not np.all(np.isfinite(self.u_wake[:, :npts])):
                     raise NumericalError(n_step, n_step * cfg.dt, "non-finite wake velocity")
         # every step, each material vertex moves with the freestream plus the induced velocity
@@ -259,8 +259,8 @@ class VortexLattice:
         out = np.zeros_like(pts)
         if result is None:
             return out
-        n = self._segments(result.ring, result.gamma, result.shed_line, 0)
-        self._velocity(pts, pts.shape[1], n, out)
+        self._lattice_velocity(result.ring, result.gamma, result.shed_line, 0, pts, pts.shape[1],
+                               out)
         return out
 
     def strip_circulation(self, result: AeroLoads | None = None) -> tuple[np.ndarray, np.ndarray]:
