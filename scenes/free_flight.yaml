@@ -5,7 +5,8 @@
 # the half model's mirror plane at the bottom of this larger stroke).
 # The thorax starts level-ish at 1 m/s; two warm-up periods with the thorax moving at that
 # velocity form the wake, then it is released. Without a periodic-orbit search the model is
-# not trimmed, and the paper finds its flight unstable: expect it to drift within a few periods.
+# not trimmed, and the paper finds its flight unstable: it pitches down and tumbles within
+# about 1.5 periods (two periods are recorded; in the third the tumbling wing meets its wake).
 name: free_flight
 model: butterfly
 preset: parantica_sita
@@ -22,5 +23,5 @@ kinematics:
     eta: {mean: 0.0, cos: [0.0, 2.0]}
     th: {mean: 5.0, cos: [15.0]}
 thorax: {x: 0.0, z: 0.0, pitch_deg: 20.0, xd: 1.0, zd: 0.0}
-time: {steps_per_period: 1000, periods: 3, warmup_periods: 2}
+time: {steps_per_period: 1000, periods: 2, warmup_periods: 2}
 wake: {shed_per_period: 20, periods: 2}

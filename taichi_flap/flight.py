@@ -11,7 +11,8 @@ mainstream v_inf = (-U, 0, 0) (U = 0 in free flight: still air).
 
 Sensor (tethered): the force and moment the butterfly applies to the thorax mount, about the
 thorax centre of mass, with the weight removed: S = -(tau_cont1 - dV/dq1) = tau_air1 -
-(M12 qdd2 + h1_inertial) (eq. 4). L = S_z (up), D = -S_x (along the mainstream), M = S_th
+(M12 qdd2 + h1_inertial) (eq. 4). The weight's moment is removed at every instant, not as a
+fixed tare: it varies by about 3 % of the mean M as the wings and abdomen move. L = S_z (up), D = -S_x (along the mainstream), M = S_th
 (head up). The aerodynamic part is tau_air1; the rest is inertial.
 """
 from __future__ import annotations
@@ -164,9 +165,11 @@ def run(sc: ButterflyScene, progress=None) -> FlightRun:
     # free flight releases the thorax (eq. 5: tau_cont1 = 0); the joints stay prescribed
     thorax_free = np.array([True, True, True, False, False, False, False])
     free_rec = thorax_free if sc.mode == "free" else np.zeros(mb.NQ, bool)
-    v0 = np.array(sc.thorax_rates)
+    v0 = np.array(sc.thorax_rates) if sc.mode == "free" else np.zeros(3)
     q = np.zeros(mb.NQ)
     qd = np.zeros(mb.NQ)
+    q[:3] = np.array(sc.thorax) - v0 * n_warm * dt     # where the warm-up starts
+    qd[:3] = v0
     error = None
     done = 0
     total = n_warm + n_rec
@@ -174,15 +177,23 @@ def run(sc: ButterflyScene, progress=None) -> FlightRun:
         t = (n - n_warm) * dt                  # the recording starts at t = 0
         recording = n >= n_warm
         free = free_rec if recording else np.zeros(mb.NQ, bool)
-        if not recording or sc.mode == "tethered":
-            # held thorax: prescribed position (moving at its starting velocity)
-            q[:3] = np.array(sc.thorax) + v0 * min(t, 0.0) if sc.mode == "free" else sc.thorax
-            qd[:3] = v0 if sc.mode == "free" else 0.0
+        if not free.any():
+            # held thorax (moving at its starting velocity; still when tethered)
+            q[:3] = np.array(sc.thorax) + v0 * t
+            qd[:3] = v0
         try:
-            q_new, qd_new, _ = integrate.heun(_Stages(cp, free), t, q, qd, dt,
-                                              between=cp.commit)
+            if free.any():
+                q_new, qd_new, _ = integrate.heun(_Stages(cp, free), t, q, qd, dt,
+                                                  between=cp.commit)
+            else:
+                # everything prescribed: the corrector's evaluation would change nothing
+                cp.accel(t, q, qd, free, keep=True)
+                cp.commit()
+                q_new, qd_new = q.copy(), qd.copy()
+                q_new[:3] = np.array(sc.thorax) + v0 * (t + dt)
         except NumericalError as exc:
-            error = str(exc)
+            error = (f"step {n - n_warm} (t = {t:.6g} s, counted from the start of the "
+                     f"recording): {exc.what}")
             break
         if recording:
             last = cp.last
@@ -220,7 +231,7 @@ def dimensionless(sc: ButterflyScene) -> dict:
     lo, hi = sc.joints["beta"].extremes()
     c_beta = 0.5 * (hi - lo)
     f = 1.0 / sc.period
-    y = sc.planform.semispan
+    y = sc.planform.semispan + abs(sc.model.joint_W[1])      # y_tip: from the body axis
     mean_tip = 4.0 * c_beta * f * y
     return {"C_beta_deg": math.degrees(c_beta), "mean_tip_speed": mean_tip,
             "max_tip_speed": 2.0 * math.pi * c_beta * f * y, "Re": mean_tip * y / sc.viscosity,
@@ -246,7 +257,8 @@ def summarise(sc, table, cols, wall, error) -> dict:
             out[f"mean_{k}"] = float(last[:, idx[k]].mean())
             out[f"aero_mean_{k}"] = float(last[:, idx[k + "_aero"]].mean())
         L, La = last[:, idx["L"]], last[:, idx["L_aero"]]
-        out["inertial_peak_fraction_L"] = float(np.max(np.abs(L - La)) / np.max(np.abs(L)))
+        peak = np.max(np.abs(L))
+        out["inertial_peak_fraction_L"] = float(np.max(np.abs(L - La)) / peak) if peak else None
     if sc.mode == "free":
         states = []
         for k in range(0, table.shape[0], m):

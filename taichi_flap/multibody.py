@@ -13,8 +13,8 @@ axis towards the head, z_B dorsal, y_B to the left.
         z_B (dorsal)                        wing joint j_W (left wing: y_B > 0)
          ^                                     o---------> y_W (span, left wing)
          |       head                           \\
-    <----+----x_B                                \\ x_W = -x_B at rest (leading edge
-   abdomen hinge h_A at (-l_t, 0, 0)              \\ first: the chord runs aft)
+    <----+----x_B                                \\ the chord runs aft, along -x_W
+   abdomen hinge h_A at (-l_t, 0, 0)              \\ (W is parallel to B at rest)
 
 Generalised coordinates q = [x, z, th_t, th_a, beta, eta, th] (m, m, rad x 5):
 - x, z: position of the thorax centre of mass in I;

@@ -382,6 +382,8 @@ def _parse_butterfly(data: dict, r: _Reader):
         r.fail("wake.shed_per_period", f"the step T/{spp} must divide the shedding interval "
                                        f"T/{shed} (steps_per_period a multiple of it)")
     wake_periods = r.num(wk, "wake.periods", default=2.0, lo=0.0, lo_open=True)
+    if wake_periods * shed * (ns + 1) > MAX_WAKE_VERTICES:
+        r.fail("wake.periods", f"the wake would hold more than {MAX_WAKE_VERTICES} vertices")
     pf = butterfly.planform()
     core = r.num(wk, "wake.core_radius", default=0.01 * pf.mean_chord, lo=0.0, lo_open=True)
     offset = r.num(wk, "wake.shed_offset", default=0.25, lo=0.0, lo_open=True, hi=1.0)

@@ -1,7 +1,8 @@
 """Wing planforms and their panel meshes (NumPy; no Taichi, no YAML).
 
-Wing frame W (of the right, y >= 0 half): origin at the root leading edge, x_W aft along the
-root chord, y_W outward along the span, z_W up. A planform is the half-wing outline given as
+Planform frame (of the y >= 0 half: the right wing in the wing model's tunnel frame, the left
+wing of the butterfly, whose frame has y to the left): origin at the root leading edge, x aft
+along the root chord, y outward along the span, z up. A planform is the half-wing outline given as
 two polylines, leading edge x_le(y) and trailing edge x_te(y), both from the root (y = 0) to
 the tip (y = semispan); chord c(y) = x_te - x_le > 0 everywhere. Meshes are (3, nc+1, ns+1)
 vertex grids: i chordwise from the leading edge (uniform), j spanwise from the root.

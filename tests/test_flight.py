@@ -110,3 +110,49 @@ def test_scene_errors(tmp_path, capsys, change, key):
     assert cli.main(["run", str(p)]) == 2
     err = capsys.readouterr().err
     assert key in err and str(p) in err and len(err.strip().splitlines()) == 1
+
+
+def test_tethered_aerodynamic_readings_are_the_engines_loads_on_both_wings():
+    """The aerodynamic part of the sensor equals the vortex lattice's own totals for the pair
+    of wings (the image half included): L_aero = F_z, D_aero = -F_x (the mainstream blows
+    along -x), M_aero = the head-up moment about the thorax centre, -M_y; and the engine
+    driven directly with the same wing motion (evaluate, then commit, each step) gives the
+    same loads, step by step."""
+    from taichi_flap import multibody as mb
+    sc = scene.load(SCENES / "tethered.yaml",
+                    {"time": {"steps_per_period": 40, "periods": 1, "warmup_periods": 0}})
+    run = flight.run(sc)
+    idx = {c: i for i, c in enumerate(run.columns)}
+    cp = flight.Coupled(sc)
+    for n in range(run.table.shape[0]):
+        t = n * sc.dt
+        q = np.zeros(mb.NQ)
+        q[:3] = sc.thorax
+        cp.accel(t, q, np.zeros(mb.NQ), np.zeros(mb.NQ, bool), keep=True)
+        loads = cp.pending
+        P = mb.poses(sc.model, cp.last["q"])
+        expect = (loads.force[2], -loads.force[0], -loads.moment_about(P.p_B)[1])
+        got = run.table[n, [idx["L_aero"], idx["D_aero"], idx["M_aero"]]]
+        np.testing.assert_allclose(got, expect, rtol=1e-9, atol=1e-15)
+        cp.commit()
+
+
+def test_free_flight_starts_from_the_scenes_thorax_state_without_warm_up():
+    sc = scene.load(SCENES / "free_flight.yaml",
+                    {"time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0}})
+    row = flight.run(sc).table[0]
+    cols = {c: i for i, c in enumerate(flight.COLUMNS_COMMON)}
+    assert row[cols["th_t"]] == pytest.approx(math.radians(20.0))
+    assert row[cols["xd"]] == pytest.approx(1.0)
+
+
+def test_dimensionless_numbers_follow_section_2_6():
+    """C_beta = 40 deg (beta from 60 to -20 deg), f = 1/0.096 s, y_tip = 0.049 m, U = 1.54 m/s,
+    nu = 1.5e-5: mean tip speed 4 C_beta f y_tip, Re, St and Fr as the paper defines them."""
+    d = flight.dimensionless(scene.load(SCENES / "tethered.yaml"))
+    cb, f, y = math.radians(40.0), 1 / 0.096, 0.049
+    assert d["C_beta_deg"] == pytest.approx(40.0, abs=0.05)
+    assert d["mean_tip_speed"] == pytest.approx(4 * cb * f * y, rel=2e-3)
+    assert d["Re"] == pytest.approx(4 * cb * f * y * y / 1.5e-5, rel=2e-3)
+    assert d["St"] == pytest.approx(4 * cb * f * y / 1.54, rel=2e-3)
+    assert d["Fr"] == pytest.approx(4 * cb * f * math.sqrt(y / 9.80665), rel=2e-3)
