@@ -354,7 +354,7 @@ def _parse_butterfly(data: dict, r: _Reader):
     if nc * ns > MAX_PANELS:
         r.fail("wing.panels", f"expected at most {MAX_PANELS} panels, got {nc} x {ns}")
     kin = r.section(data, "kinematics", {"period", "joints"})
-    period = r.num(kin, "kinematics.period", lo=0.0, lo_open=True)
+    period = r.num(kin, "kinematics.period", lo=1e-4, hi=1e3)
     jd = kin.get("joints")
     if not isinstance(jd, dict):
         r.fail("kinematics.joints", f"expected a mapping of {', '.join(JOINTS)}")
@@ -364,10 +364,12 @@ def _parse_butterfly(data: dict, r: _Reader):
     joints = {j: _fourier(r, jd.get(j, {}), f"kinematics.joints.{j}", period) for j in JOINTS}
     th = r.section(data, "thorax", {"x", "z", "pitch_deg", "xd", "zd", "pitch_rate_deg"},
                    required=False)
-    thorax = (r.num(th, "thorax.x", default=0.0), r.num(th, "thorax.z", default=0.0),
+    thorax = (r.num(th, "thorax.x", default=0.0, lo=-1e3, hi=1e3),
+              r.num(th, "thorax.z", default=0.0, lo=-1e3, hi=1e3),
               math.radians(r.num(th, "thorax.pitch_deg", default=0.0, lo=-180.0, hi=180.0)))
-    rates = (r.num(th, "thorax.xd", default=0.0), r.num(th, "thorax.zd", default=0.0),
-             math.radians(r.num(th, "thorax.pitch_rate_deg", default=0.0)))
+    rates = (r.num(th, "thorax.xd", default=0.0, lo=-1e3, hi=1e3),
+             r.num(th, "thorax.zd", default=0.0, lo=-1e3, hi=1e3),
+             math.radians(r.num(th, "thorax.pitch_rate_deg", default=0.0, lo=-1e6, hi=1e6)))
     tm = r.section(data, "time", {"steps_per_period", "periods", "warmup_periods"},
                    required=False)
     spp = r.num(tm, "time.steps_per_period", default=1000, lo=1, integer=True)

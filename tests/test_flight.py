@@ -85,7 +85,7 @@ def test_free_flight_scene_runs_and_records_the_thorax(tmp_path):
 def test_tethered_in_vacuum_reads_pure_inertia_with_zero_mean():
     """With the air density at zero the aerodynamic parts vanish and the sensor reads the
     inertia of the flapping only; over a period of periodic motion the body's momentum
-    returns to its start, so the mean inertial force is zero (to the integrator's accuracy)."""
+    returns to its start, so the mean inertial force over the period's samples is zero."""
     sc = scene.load(SCENES / "tethered.yaml", {**SHORT, "fluid": {"density": 0.0}})
     run = flight.run(sc)
     idx = {c: i for i, c in enumerate(run.columns)}
@@ -156,3 +156,36 @@ def test_dimensionless_numbers_follow_section_2_6():
     assert d["Re"] == pytest.approx(4 * cb * f * y * y / 1.5e-5, rel=2e-3)
     assert d["St"] == pytest.approx(4 * cb * f * y / 1.54, rel=2e-3)
     assert d["Fr"] == pytest.approx(4 * cb * f * math.sqrt(y / 9.80665), rel=2e-3)
+
+
+def test_free_flight_in_vacuum_puts_the_centre_of_mass_on_a_parabola():
+    """Released in vacuum with the wings and abdomen moving, the centre of mass of the whole
+    butterfly follows the ballistic parabola of its initial momentum (the joints are internal
+    forces), to the integrator's second order: within 1e-5 m after one period of 200 steps
+    (measured 6e-7 m)."""
+    from taichi_flap import multibody as mb
+    sc = scene.load(SCENES / "free_flight.yaml",
+                    {"fluid": {"density": 0.0},
+                     "time": {"steps_per_period": 200, "periods": 1, "warmup_periods": 0}})
+    run = flight.run(sc)
+    cols = {c: i for i, c in enumerate(run.columns)}
+    rows = run.table
+
+    def q_of(r):
+        return np.array([r[cols[c]] for c in ("x", "z", "th_t", "th_a", "beta", "eta", "th")])
+
+    def qd_of(r, t):
+        qd = np.array([r[cols["xd"]], r[cols["zd"]], r[cols["th_t_d"]], 0, 0, 0, 0.0])
+        for k, name in enumerate(flight.JOINTS):
+            qd[3 + k] = sc.joints[name](t)[1]
+        return qd
+
+    q0, qd0 = q_of(rows[0]), qd_of(rows[0], 0.0)
+    M, _ = mb.dynamics(sc.model, q0, qd0)
+    v0 = (M @ qd0)[[mb.X, mb.Z]] / sc.model.total_mass     # centre-of-mass velocity
+    c0 = mb.centre_of_mass(sc.model, q0)
+    T = rows[-1, cols["t"]]
+    c1 = mb.centre_of_mass(sc.model, q_of(rows[-1]))
+    expect = np.array([c0[0] + v0[0] * T, c0[2] + v0[1] * T - 0.5 * sc.model.g * T * T])
+    np.testing.assert_allclose(c1[[0, 2]], expect, atol=1e-5)
+    assert abs(c1[2] - c0[2]) > 0.01                          # it did fall
