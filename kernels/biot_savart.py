@@ -116,6 +116,7 @@ def velocity_loops(pts: ti.template(), n_pts, seg_a: ti.template(), seg_b: ti.te
             partial[c, 1, i] = sy
             partial[c, 2, i] = sz
     if n_chunk > 1:
+        ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
         for i in range(n_pts):
             for k in ti.static(range(3)):
                 acc = 0.0

@@ -3,7 +3,10 @@
 Each launch costs Taichi some 0.15-0.2 ms of argument handling on the host, as much as the
 kernels' own work for a butterfly-sized lattice, so the vortex-lattice state calls these
 instead of the single-purpose kernels they are built from (the top-level loops of a kernel
-run one after the other, each in parallel).
+run one after the other). Every parallel top-level loop also costs a thread-pool dispatch
+(measured here: about 60 us, against 4 us serialised), so the light loops of the building
+blocks are serialised and only the Biot-Savart sums (and the influence matrix) run in
+parallel.
 """
 import taichi as ti
 
@@ -39,6 +42,7 @@ def prepare_wing(
     (loads.segment_midpoints) and the influence matrix (influence.influence_matrix)."""
     geometry_loops(X, Xd, s_frac, ring, ring_d, colloc, colloc_d, normal, area)
     nc = ring.shape[1] - 1
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for j in range(ring.shape[2]):
         for k in ti.static(range(3)):
             shed_line[k, j] = ring[k, nc, j] + travel * (v_inf[k] - ring_d[k, nc, j])

@@ -25,6 +25,7 @@ def geometry_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(), r
     """The loops of panel_geometry, to be called at a kernel's top level (they stay parallel)."""
     nc = X.shape[1] - 1
     ns = X.shape[2] - 1
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for i, j in ti.ndrange(nc + 1, ns + 1):
         i0 = ti.min(i, nc - 1)
         # quarter point of panel row i0; row nc is the trailing edge itself
@@ -32,6 +33,7 @@ def geometry_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(), r
         for k in ti.static(range(3)):
             ring[k, i, j] = X[k, i0, j] + w * (X[k, i0 + 1, j] - X[k, i0, j])
             ring_d[k, i, j] = Xd[k, i0, j] + w * (Xd[k, i0 + 1, j] - Xd[k, i0, j])
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for i, j in ti.ndrange(nc, ns):
         p = i * ns + j
         s = s_frac[j]

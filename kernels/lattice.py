@@ -55,6 +55,7 @@ def segment_loops(ring: ti.template(), gamma: ti.template(), shed_line: ti.templ
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     nr = r1 - r0
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for m, j in ti.ndrange(nr + 1, ns):
         L = r0 + m
         q = m * ns + j
@@ -65,6 +66,7 @@ def segment_loops(ring: ti.template(), gamma: ti.template(), shed_line: ti.templ
             seg_b[k, q] = b[k]
         seg_g[q] = (_row_gamma(L, j, r0, r1, nc, ns, gamma, wake_gamma)
                     - _row_gamma(L - 1, j, r0, r1, nc, ns, gamma, wake_gamma))
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for m, j in ti.ndrange(nr, ns + 1):
         r = r0 + m
         q = (nr + 1) * ns + m * (ns + 1) + j

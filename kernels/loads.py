@@ -32,11 +32,13 @@ def midpoint_loops(ring: ti.template(), ring_d: ti.template(), mid: ti.template(
     """The loops of segment_midpoints, to be called at a kernel's top level."""
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for L, j in ti.ndrange(nc, ns):
         q = L * ns + j
         for k in ti.static(range(3)):
             mid[k, q] = 0.5 * (ring[k, L, j] + ring[k, L, j + 1])
             mid_d[k, q] = 0.5 * (ring_d[k, L, j] + ring_d[k, L, j + 1])
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for r, j in ti.ndrange(nc, ns + 1):
         q = nc * ns + r * (ns + 1) + j
         for k in ti.static(range(3)):
@@ -91,6 +93,7 @@ def panel_loads(
     """
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for p in range(nc * ns):
         i = p // ns
         j = p % ns

@@ -12,6 +12,7 @@ def displace(
 ):
     """pts[:, i] += scale * u[:, i] + shift for i < n_pts (forward-Euler step of material
     points: u an induced velocity in m/s, scale a time in s, shift a displacement in m)."""
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for i in range(n_pts):
         for k in ti.static(range(3)):
             pts[k, i] += scale * u[k, i] + shift[k]
