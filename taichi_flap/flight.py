@@ -117,11 +117,12 @@ class Coupled:
         """qdd (7,) at (t, q, qd); keep=True stores the loads for the next commit."""
         q, qd, qdd_p = self.prescribed(t, q, qd)
         P = mb.poses(self.sc.model, q)
-        X = P.p_W[:, None, None] + np.einsum("ab,bij->aij", P.R_W, self.X_W)
+        d = (P.R_W @ self.X_W.reshape(3, -1)).reshape(self.X_W.shape)   # from the joint
+        X = P.p_W[:, None, None] + d
         v_o = mb.point_jacobian(P, "W", P.p_W) @ qd
         w = mb.angular_jacobian(P, "W") @ qd
-        Xd = v_o[:, None, None] + np.cross(w, (X - P.p_W[:, None, None]), axisa=0, axisb=0,
-                                           axisc=0)
+        Xd = v_o[:, None, None] + np.stack([w[1] * d[2] - w[2] * d[1], w[2] * d[0] - w[0] * d[2],
+                                            w[0] * d[1] - w[1] * d[0]])   # v_o + w x d
         if np.min(X[1]) < 0.0:
             raise NumericalError(self.vl.steps, t, "the wing crosses the symmetry plane y = 0 "
                                  f"(y = {np.min(X[1]):.3g} m): reduce lead-lag or feathering")
