@@ -39,7 +39,7 @@ def prepare_wing(
 ):
     """Panel geometry (geometry.panel_geometry), the end of the nascent row
     shed_line = TE + travel (v_inf - v_TE) (3, ns+1), the bound segments' midpoints
-    (loads.segment_midpoints) and the influence matrix (influence.influence_matrix)."""
+    (loads.midpoint_loops) and the influence matrix (influence.influence_loop)."""
     geometry_loops(X, Xd, s_frac, ring, ring_d, colloc, colloc_d, normal, area)
     nc = ring.shape[1] - 1
     ti.loop_config(serialize=True)  # light: a parallel dispatch costs more

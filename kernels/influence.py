@@ -25,7 +25,9 @@ def _add(px, py, pz, a, b, rc4, symmetric):
 @ti.func
 def influence_loop(ring: ti.template(), shed_line: ti.template(), colloc: ti.template(),
                    normal: ti.template(), rc4, symmetric, A: ti.template()):
-    """The loop of influence_matrix, to be called at a kernel's top level."""
+    """Fill A (npan, npan). ring: (3, nc+1, ns+1) ring vertices; shed_line: (3, ns+1) the end
+    of the nascent row; colloc, normal: (3, npan), panel p = r*ns + s. Loops to be called at
+    a kernel's top level (kernels/fused.py)."""
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     npan = nc * ns
@@ -51,18 +53,3 @@ def influence_loop(ring: ti.template(), shed_line: ti.template(), colloc: ti.tem
         else:
             v += _add(px, py, pz, v11, v10, rc4, symmetric)
         A[i, p] = FOUR_PI_INV * (normal[0, i] * v[0] + normal[1, i] * v[1] + normal[2, i] * v[2])
-
-
-@ti.kernel
-def influence_matrix(
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    shed_line: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    colloc: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    normal: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    rc4: ti.f64,
-    symmetric: ti.i32,
-    A: ti.types.ndarray(dtype=ti.f64, ndim=2),
-):
-    """Fill A (npan, npan). ring: (3, nc+1, ns+1) ring vertices; shed_line: (3, ns+1) the last
-    shed line (end of the nascent row); colloc, normal: (3, npan), panel p = r*ns + s."""
-    influence_loop(ring, shed_line, colloc, normal, rc4, symmetric, A)

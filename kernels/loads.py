@@ -29,7 +29,8 @@ import taichi as ti
 @ti.func
 def midpoint_loops(ring: ti.template(), ring_d: ti.template(), mid: ti.template(),
                    mid_d: ti.template()):
-    """The loops of segment_midpoints, to be called at a kernel's top level."""
+    """Midpoints (3, nc*ns + nc*(ns+1)) of the wing's bound segments and their velocities.
+    Loops to be called at a kernel's top level (kernels/fused.py)."""
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
@@ -44,17 +45,6 @@ def midpoint_loops(ring: ti.template(), ring_d: ti.template(), mid: ti.template(
         for k in ti.static(range(3)):
             mid[k, q] = 0.5 * (ring[k, r, j] + ring[k, r + 1, j])
             mid_d[k, q] = 0.5 * (ring_d[k, r, j] + ring_d[k, r + 1, j])
-
-
-@ti.kernel
-def segment_midpoints(
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    ring_d: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    mid: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    mid_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
-):
-    """Midpoints (3, nc*ns + nc*(ns+1)) of the wing's bound segments and their velocities."""
-    midpoint_loops(ring, ring_d, mid, mid_d)
 
 
 @ti.func

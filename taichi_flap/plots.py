@@ -5,7 +5,6 @@ intervals). Reads a run's arrays; knows nothing of Taichi."""
 from __future__ import annotations
 
 import io
-import math
 
 import matplotlib
 

@@ -39,9 +39,10 @@ def test_no_flow_through_the_wing_at_the_collocation_points():
 
 
 def test_kelvin_total_circulation_stays_zero():
-    """Kelvin's theorem for a start from rest: in every strip the bound circulation plus all
-    the circulation in the nascent row and the wake is zero to round-off at every step, while
-    the bound circulation itself varies by order one over the flapping."""
+    """The segment bookkeeping (a lattice of closed rings): in every strip the bound
+    circulation plus all the circulation in the nascent row and the wake sums to zero to
+    round-off at every step, while the bound circulation varies by order one. Kelvin's
+    theorem proper, from the velocity field, is test_kelvin_and_stokes_from_the_velocity_field."""
     sc, vl, X_W = make()
     bounds = []
     for n in range(sc.steps):
