@@ -67,10 +67,44 @@ def segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4):
 
 
 @ti.func
-def velocity_loops(pts: ti.template(), n_pts, seg_a: ti.template(), seg_b: ti.template(),
-                   seg_g: ti.template(), n_seg, rc4, symmetric, out: ti.template(),
+def segment_sum(px, py, pz, seg_a: ti.template(), seg_b: ti.template(), seg_g: ti.template(),
+                j0, j1, rc4, symmetric):
+    """Sum (sx, sy, sz) over segments j0..j1-1 (and their images when symmetric != 0) of the
+    velocity at p, without the 1/(4 pi) factor."""
+    sx = 0.0
+    sy = 0.0
+    sz = 0.0
+    if symmetric != 0:
+        for j in range(j0, j1):
+            ax = seg_a[0, j]
+            ay = seg_a[1, j]
+            az = seg_a[2, j]
+            bx = seg_b[0, j]
+            by = seg_b[1, j]
+            bz = seg_b[2, j]
+            g = seg_g[j]
+            vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4)
+            wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, g, rc4)
+            sx += vx + wx
+            sy += vy - wy
+            sz += vz + wz
+    else:
+        for j in range(j0, j1):
+            vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, j], seg_a[1, j], seg_a[2, j],
+                                          seg_b[0, j], seg_b[1, j], seg_b[2, j], seg_g[j], rc4)
+            sx += vx
+            sy += vy
+            sz += vz
+    return sx, sy, sz
+
+
+@ti.func
+def velocity_loops(pts: ti.template(), p0, n_pts, seg_a: ti.template(), seg_b: ti.template(),
+                   seg_g: ti.template(), s0, s1, rc4, symmetric, out: ti.template(),
                    partial: ti.template()):
-    """The loops of velocity_at_points, to be called at a kernel's top level."""
+    """out[:, p0+i] = velocity at pts[:, p0+i], i < n_pts, of segments s0..s1-1 (and images):
+    the loops of velocity_at_points, to be called at a kernel's top level."""
+    n_seg = s1 - s0
     n_chunk = 1
     if n_pts < FEW_POINTS:
         n_chunk = ti.max(1, ti.min(FEW_POINTS // ti.max(n_pts, 1), n_seg // 256, MAX_CHUNKS))
@@ -78,39 +112,14 @@ def velocity_loops(pts: ti.template(), n_pts, seg_a: ti.template(), seg_b: ti.te
     for t in range(n_pts * n_chunk):
         i = t % n_pts
         c = t // n_pts
-        j0 = c * per
-        j1 = ti.min(j0 + per, n_seg)
-        px = pts[0, i]
-        py = pts[1, i]
-        pz = pts[2, i]
-        sx = 0.0
-        sy = 0.0
-        sz = 0.0
-        if symmetric != 0:
-            for j in range(j0, j1):
-                ax = seg_a[0, j]
-                ay = seg_a[1, j]
-                az = seg_a[2, j]
-                bx = seg_b[0, j]
-                by = seg_b[1, j]
-                bz = seg_b[2, j]
-                g = seg_g[j]
-                vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4)
-                wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, g, rc4)
-                sx += vx + wx
-                sy += vy - wy
-                sz += vz + wz
-        else:
-            for j in range(j0, j1):
-                vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, j], seg_a[1, j], seg_a[2, j],
-                                              seg_b[0, j], seg_b[1, j], seg_b[2, j], seg_g[j], rc4)
-                sx += vx
-                sy += vy
-                sz += vz
+        j0 = s0 + c * per
+        j1 = ti.min(j0 + per, s1)
+        sx, sy, sz = segment_sum(pts[0, p0 + i], pts[1, p0 + i], pts[2, p0 + i], seg_a, seg_b,
+                                 seg_g, j0, j1, rc4, symmetric)
         if n_chunk == 1:
-            out[0, i] = sx * FOUR_PI_INV
-            out[1, i] = sy * FOUR_PI_INV
-            out[2, i] = sz * FOUR_PI_INV
+            out[0, p0 + i] = sx * FOUR_PI_INV
+            out[1, p0 + i] = sy * FOUR_PI_INV
+            out[2, p0 + i] = sz * FOUR_PI_INV
         else:
             partial[c, 0, i] = sx
             partial[c, 1, i] = sy
@@ -122,7 +131,22 @@ def velocity_loops(pts: ti.template(), n_pts, seg_a: ti.template(), seg_b: ti.te
                 acc = 0.0
                 for c in range(n_chunk):
                     acc += partial[c, k, i]
-                out[k, i] = acc * FOUR_PI_INV
+                out[k, p0 + i] = acc * FOUR_PI_INV
+
+
+@ti.func
+def add_velocity_serial(pts: ti.template(), p0, p1, seg_a: ti.template(), seg_b: ti.template(),
+                        seg_g: ti.template(), s0, s1, rc4, symmetric, out: ti.template()):
+    """out[:, i] += velocity at pts[:, i], p0 <= i < p1, of segments s0..s1-1 (and images), in
+    one thread: for a light sum (a wing on its own midpoints), where a parallel dispatch would
+    cost more than the work. To be called at a kernel's top level."""
+    ti.loop_config(serialize=True)
+    for i in range(p0, p1):
+        sx, sy, sz = segment_sum(pts[0, i], pts[1, i], pts[2, i], seg_a, seg_b, seg_g, s0, s1,
+                                 rc4, symmetric)
+        out[0, i] += sx * FOUR_PI_INV
+        out[1, i] += sy * FOUR_PI_INV
+        out[2, i] += sz * FOUR_PI_INV
 
 
 @ti.kernel
@@ -150,4 +174,4 @@ def velocity_at_points(
     chunks. The chunk sums go to the scratch ``partial`` (MAX_CHUNKS, 3, FEW_POINTS) and are
     added in a fixed order, so that results are the same bit for bit from run to run.
     """
-    velocity_loops(pts, n_pts, seg_a, seg_b, seg_g, n_seg, rc4, symmetric, out, partial)
+    velocity_loops(pts, 0, n_pts, seg_a, seg_b, seg_g, 0, n_seg, rc4, symmetric, out, partial)

@@ -1,78 +1,99 @@
 """Fused kernels: the solver's steps as few launches as possible.
 
-Each launch costs Taichi some 0.15-0.2 ms of argument handling on the host, as much as the
-kernels' own work for a butterfly-sized lattice, so the vortex-lattice state calls these
-instead of the single-purpose kernels they are built from (the top-level loops of a kernel
-run one after the other). Every parallel top-level loop also costs a thread-pool dispatch
-(measured here: about 60 us, against 4 us serialised), so the light loops of the building
-blocks are serialised and only the Biot-Savart sums (and the influence matrix) run in
-parallel.
+Each launch costs Taichi host time per argument (measured here: about 14 us a launch, 8 us
+per NumPy array, 4 us per Taichi ndarray, 1.5 us per scalar), as much as the kernels' own
+work for a butterfly-sized lattice, so one evaluation of the vortex-lattice state is two
+launches, one on each side of the (LAPACK) solve, built from the loops of the single-purpose
+modules (the top-level loops of a kernel run one after the other). Every parallel top-level
+loop also costs a thread-pool dispatch (about 60 us here, against 4 us serialised), so only
+the wake's Biot-Savart sums run in parallel: one dispatch an evaluation.
 """
 import taichi as ti
 
-from .biot_savart import velocity_loops
-from .geometry import geometry_loops
-from .influence import influence_loop
-from .lattice import segment_loops
-from .loads import midpoint_loops
+from .biot_savart import add_velocity_serial, velocity_loops
+from .geometry import geometry_loops, midpoint_loops, shed_line_loop
+from .influence import influence_loops
+from .lattice import segment_loops, wing_strength_loops
+from .loads import load_loop
+
+F64_1 = ti.types.ndarray(dtype=ti.f64, ndim=1)
+F64_2 = ti.types.ndarray(dtype=ti.f64, ndim=2)
+F64_3 = ti.types.ndarray(dtype=ti.f64, ndim=3)
 
 
 @ti.kernel
-def prepare_wing(
-    X: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    Xd: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    s_frac: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    v_inf: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    travel: ti.f64,
-    rc4: ti.f64,
-    symmetric: ti.i32,
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    ring_d: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    colloc: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    colloc_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    normal: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    area: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    mid: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    mid_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    shed_line: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    A: ti.types.ndarray(dtype=ti.f64, ndim=2),
+def before_solve(
+    X: F64_3, Xd: F64_3, s_frac: F64_1, v_inf: F64_1, travel: ti.f64, rc4: ti.f64,
+    symmetric: ti.i32, ring: F64_3, ring_d: F64_3, shed_line: F64_2,
+    pts: F64_2, pts_d: F64_2, normal: F64_2, area: F64_1, gamma_prev: F64_1,
+    wake_lines: F64_3, wake_gamma: F64_2, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2,
+    seg_g: F64_1, W: F64_2, u: F64_2, partial: F64_3, A: F64_2, rhs: F64_1,
 ):
-    """Panel geometry (geometry.panel_geometry), the end of the nascent row
-    shed_line = TE + travel (v_inf - v_TE) (3, ns+1), the bound segments' midpoints
-    (loads.midpoint_loops) and the influence matrix (influence.influence_loop)."""
-    geometry_loops(X, Xd, s_frac, ring, ring_d, colloc, colloc_d, normal, area)
-    nc = ring.shape[1] - 1
+    """Everything an evaluation needs before its solve.
+
+    From the panel vertices X (3, nc+1, ns+1), m, and their velocities Xd, m/s: the ring
+    vertices and velocities (ring, ring_d), the shed line (3, ns+1) after the time ``travel``,
+    the points pts (3, npan + nmid), collocation points first, then the bound segments'
+    midpoints, with their velocities pts_d, the normals and areas (npan); the segment table:
+    the wing block from slot 0 (kernels/lattice.py, strengths of gamma_prev, rewritten after
+    the solve), then the n_rows shed rows; the wake's velocity u (3, npan + nmid) at all the
+    points; the influence matrix A (npan, npan) with its scratch W; and the right-hand side
+    rhs (npan,) = -(v_inf - v_colloc + u) . n (no normal flow through the wing).
+    """
+    nc = X.shape[1] - 1
+    ns = X.shape[2] - 1
+    npan = nc * ns
+    n_block = (nc + 2) * ns + (nc + 1) * (ns + 1)
+    geometry_loops(X, Xd, s_frac, ring, ring_d, pts, pts_d, normal, area)
+    midpoint_loops(ring, ring_d, npan, pts, pts_d)
+    shed_line_loop(ring, ring_d, v_inf, travel, shed_line)
+    segment_loops(ring, gamma_prev, shed_line, wake_lines, wake_gamma, 0, nc + 1, 0, seg_a,
+                  seg_b, seg_g)
+    segment_loops(ring, gamma_prev, shed_line, wake_lines, wake_gamma, nc + 1, nc + 1 + n_rows,
+                  n_block, seg_a, seg_b, seg_g)
+    n_wake = (n_rows + 1) * ns + n_rows * (ns + 1)
+    velocity_loops(pts, 0, pts.shape[1], seg_a, seg_b, seg_g, n_block, n_block + n_wake, rc4,
+                   symmetric, u, partial)
+    influence_loops(seg_a, seg_b, pts, normal, nc, ns, rc4, symmetric, W, A)
     ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
-    for j in range(ring.shape[2]):
+    for i in range(npan):
+        acc = 0.0
         for k in ti.static(range(3)):
-            shed_line[k, j] = ring[k, nc, j] + travel * (v_inf[k] - ring_d[k, nc, j])
-    midpoint_loops(ring, ring_d, mid, mid_d)
-    influence_loop(ring, shed_line, colloc, normal, rc4, symmetric, A)
+            acc += normal[k, i] * (v_inf[k] - pts_d[k, i] + u[k, i])
+        rhs[i] = -acc
+
+
+@ti.kernel
+def after_solve(
+    X: F64_3, ring: F64_3, gamma: F64_1, gamma_prev: F64_1, v_inf: F64_1, rc4: ti.f64,
+    symmetric: ti.i32, rho: ti.f64, dt: ti.f64, pts: F64_2, pts_d: F64_2, normal: F64_2,
+    area: F64_1, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, u: F64_2, force: F64_2,
+    moment: F64_2,
+):
+    """The loads of the solved circulation gamma (npan,): the wing block's strengths, its
+    velocity added at the midpoints (u then holds the whole lattice's velocity there), and the
+    per-panel force and moment about the origin (3, npan) (kernels/loads.py)."""
+    nc = ring.shape[1] - 1
+    ns = ring.shape[2] - 1
+    npan = nc * ns
+    n_block = (nc + 2) * ns + (nc + 1) * (ns + 1)
+    wing_strength_loops(gamma, nc, ns, seg_g)
+    add_velocity_serial(pts, npan, pts.shape[1], seg_a, seg_b, seg_g, 0, n_block, rc4,
+                        symmetric, u)
+    load_loop(X, ring, pts, pts_d, u, npan, v_inf, gamma, gamma_prev, normal, area, rho, dt,
+              force, moment)
 
 
 @ti.kernel
 def lattice_velocity(
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    gamma: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    shed_line: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    wake_lines: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    wake_gamma: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    r0: ti.i32,
-    r1: ti.i32,
-    pts: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    n_pts: ti.i32,
-    rc4: ti.f64,
-    symmetric: ti.i32,
-    seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    out: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    partial: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    ring: F64_3, gamma: F64_1, shed_line: F64_2, wake_lines: F64_3, wake_gamma: F64_2,
+    r0: ti.i32, r1: ti.i32, pts: F64_2, n_pts: ti.i32, rc4: ti.f64, symmetric: ti.i32,
+    seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, out: F64_2, partial: F64_3,
 ):
     """The segments of ring rows [r0, r1) (lattice.build_segments), then the velocity they and
     their images induce at pts[:, :n_pts] (biot_savart.velocity_at_points) into out."""
-    segment_loops(ring, gamma, shed_line, wake_lines, wake_gamma, r0, r1, seg_a, seg_b, seg_g)
+    segment_loops(ring, gamma, shed_line, wake_lines, wake_gamma, r0, r1, 0, seg_a, seg_b, seg_g)
     ns = ring.shape[2] - 1
     nr = r1 - r0
     n_seg = (nr + 1) * ns + nr * (ns + 1)
-    velocity_loops(pts, n_pts, seg_a, seg_b, seg_g, n_seg, rc4, symmetric, out, partial)
+    velocity_loops(pts, 0, n_pts, seg_a, seg_b, seg_g, 0, n_seg, rc4, symmetric, out, partial)

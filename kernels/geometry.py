@@ -14,6 +14,12 @@ edge to trailing edge), j = 0..ns spanwise, in the aero frame (m); Xd holds thei
 
 Ring (i, j) is traversed X[i,j] -> X[i,j+1] -> X[i+1,j+1] -> X[i+1,j] (leading segment along
 +j): a positive circulation is clockwise about n and lifts towards +n.
+
+The loads need the velocity at the midpoints of the bound segments (kernels/loads.py):
+spanwise midpoint (L, j), L = 0..nc-1, has index L*ns + j; chordwise midpoint (r, j),
+r = 0..nc-1, j = 0..ns, has index nc*ns + r*(ns+1) + j, both counted from an offset q0 in a
+points array (the solver keeps collocation points and midpoints in one array, so that one
+Biot-Savart sum serves both).
 """
 import taichi as ti
 
@@ -53,6 +59,40 @@ def geometry_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(), r
         area[p] = 0.5 * nrm
         for k in ti.static(range(3)):
             normal[k, p] = c[k] / nrm
+
+
+@ti.func
+def midpoint_loops(ring: ti.template(), ring_d: ti.template(), q0, mid: ti.template(),
+                   mid_d: ti.template()):
+    """Midpoints of the wing's bound segments and their velocities into mid, mid_d (3, ...)
+    from column q0 on (module docstring), nc*ns + nc*(ns+1) of them. Loops to be called at a
+    kernel's top level."""
+    nc = ring.shape[1] - 1
+    ns = ring.shape[2] - 1
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    for L, j in ti.ndrange(nc, ns):
+        q = q0 + L * ns + j
+        for k in ti.static(range(3)):
+            mid[k, q] = 0.5 * (ring[k, L, j] + ring[k, L, j + 1])
+            mid_d[k, q] = 0.5 * (ring_d[k, L, j] + ring_d[k, L, j + 1])
+    ti.loop_config(serialize=True)
+    for r, j in ti.ndrange(nc, ns + 1):
+        q = q0 + nc * ns + r * (ns + 1) + j
+        for k in ti.static(range(3)):
+            mid[k, q] = 0.5 * (ring[k, r, j] + ring[k, r + 1, j])
+            mid_d[k, q] = 0.5 * (ring_d[k, r, j] + ring_d[k, r + 1, j])
+
+
+@ti.func
+def shed_line_loop(ring: ti.template(), ring_d: ti.template(), v_inf: ti.template(), travel,
+                   shed_line: ti.template()):
+    """The end of the nascent wake row, shed_line = TE + travel (v_inf - v_TE) (3, ns+1): the
+    trailing edge moved by the air's velocity relative to it over the time ``travel`` (s)."""
+    nc = ring.shape[1] - 1
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    for j in range(ring.shape[2]):
+        for k in ti.static(range(3)):
+            shed_line[k, j] = ring[k, nc, j] + travel * (v_inf[k] - ring_d[k, nc, j])
 
 
 @ti.kernel

@@ -4,8 +4,21 @@ A[i, p] is the normal velocity n_i . v at collocation point i induced by ring p 
 circulation (m/s per m^2/s, i.e. 1/m), including the image ring when the plane y = 0 is a
 symmetry plane. A trailing-edge ring (row nc-1) carries the nascent wake row with it: by the
 Kutta condition that row has the same strength, so the ring's aft segment cancels the row's
-leading one and the pair acts as one loop that runs out to the last shed line
-(Katz & Plotkin 2001, sec. 13.12, here with the implicit nascent row).
+leading one and the pair acts as one loop that runs out to the shed line (Katz & Plotkin
+2001, sec. 13.12, here with the implicit nascent row).
+
+The rings share their segments, so the matrix is assembled from the normal velocities
+W[i, s] of the wing block's segments s (kernels/lattice.py: ring rows [0, nc+1), the wing
+and its nascent row) with unit strength: each segment is evaluated once instead of once per
+ring it bounds (about a third of the Biot-Savart evaluations). With the block's numbering,
+spanwise segment (L, j) = L*ns + j from V(L, j) to V(L, j+1) and chordwise segment (r, j) =
+(nc+2)*ns + r*(ns+1) + j from V(r, j) to V(r+1, j), ring (r, j), traversed leading edge,
+right side, aft edge, left side, is
+
+    + sp(r, j) + ch(r, j+1) - sp(r+1, j) - ch(r, j),
+
+and a trailing-edge ring with its nascent row is + sp(nc-1, j) + ch(nc-1, j+1) + ch(nc, j+1)
+- sp(nc+1, j) - ch(nc, j) - ch(nc-1, j).
 """
 import taichi as ti
 
@@ -13,43 +26,43 @@ from .biot_savart import FOUR_PI_INV, segment_velocity
 
 
 @ti.func
-def _add(px, py, pz, a, b, rc4, symmetric):
-    vx, vy, vz = segment_velocity(px, py, pz, a[0], a[1], a[2], b[0], b[1], b[2], 1.0, rc4)
-    v = ti.Vector([vx, vy, vz])
-    if symmetric != 0:
-        wx, wy, wz = segment_velocity(px, -py, pz, a[0], a[1], a[2], b[0], b[1], b[2], 1.0, rc4)
-        v += ti.Vector([wx, -wy, wz])
-    return v
-
-
-@ti.func
-def influence_loop(ring: ti.template(), shed_line: ti.template(), colloc: ti.template(),
-                   normal: ti.template(), rc4, symmetric, A: ti.template()):
-    """Fill A (npan, npan). ring: (3, nc+1, ns+1) ring vertices; shed_line: (3, ns+1) the end
-    of the nascent row; colloc, normal: (3, npan), panel p = r*ns + s. Loops to be called at
-    a kernel's top level (kernels/fused.py)."""
-    nc = ring.shape[1] - 1
-    ns = ring.shape[2] - 1
+def influence_loops(seg_a: ti.template(), seg_b: ti.template(), colloc: ti.template(),
+                    normal: ti.template(), nc, ns, rc4, symmetric, W: ti.template(),
+                    A: ti.template()):
+    """Fill W (npan, >= n_block) and A (npan, npan). seg_a, seg_b: (3, ...) the wing block's
+    segment ends from slot 0; colloc, normal: (3, >= npan), panel p = r*ns + j. Loops to be
+    called at a kernel's top level (kernels/fused.py); both are light next to the wake's
+    velocity sums, so they run in one thread."""
     npan = nc * ns
-    for i, p in ti.ndrange(npan, npan):
+    n_block = (nc + 2) * ns + (nc + 1) * (ns + 1)
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    for i, s in ti.ndrange(npan, n_block):
         px = colloc[0, i]
         py = colloc[1, i]
         pz = colloc[2, i]
+        ax = seg_a[0, s]
+        ay = seg_a[1, s]
+        az = seg_a[2, s]
+        bx = seg_b[0, s]
+        by = seg_b[1, s]
+        bz = seg_b[2, s]
+        vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, 1.0, rc4)
+        if symmetric != 0:
+            wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, 1.0, rc4)
+            vx += wx
+            vy -= wy
+            vz += wz
+        W[i, s] = FOUR_PI_INV * (normal[0, i] * vx + normal[1, i] * vy + normal[2, i] * vz)
+    ch0 = (nc + 2) * ns
+    ti.loop_config(serialize=True)
+    for i, p in ti.ndrange(npan, npan):
         r = p // ns
-        s = p % ns
-        v00 = ti.Vector([ring[0, r, s], ring[1, r, s], ring[2, r, s]])
-        v01 = ti.Vector([ring[0, r, s + 1], ring[1, r, s + 1], ring[2, r, s + 1]])
-        v11 = ti.Vector([ring[0, r + 1, s + 1], ring[1, r + 1, s + 1], ring[2, r + 1, s + 1]])
-        v10 = ti.Vector([ring[0, r + 1, s], ring[1, r + 1, s], ring[2, r + 1, s]])
-        v = _add(px, py, pz, v00, v01, rc4, symmetric)
-        v += _add(px, py, pz, v01, v11, rc4, symmetric)
-        v += _add(px, py, pz, v10, v00, rc4, symmetric)
-        if r == nc - 1:
-            w1 = ti.Vector([shed_line[0, s + 1], shed_line[1, s + 1], shed_line[2, s + 1]])
-            w0 = ti.Vector([shed_line[0, s], shed_line[1, s], shed_line[2, s]])
-            v += _add(px, py, pz, v11, w1, rc4, symmetric)
-            v += _add(px, py, pz, w1, w0, rc4, symmetric)
-            v += _add(px, py, pz, w0, v10, rc4, symmetric)
+        j = p % ns
+        c = ch0 + r * (ns + 1) + j
+        a = W[i, r * ns + j] + W[i, c + 1] - W[i, c]
+        if r < nc - 1:
+            a -= W[i, (r + 1) * ns + j]
         else:
-            v += _add(px, py, pz, v11, v10, rc4, symmetric)
-        A[i, p] = FOUR_PI_INV * (normal[0, i] * v[0] + normal[1, i] * v[1] + normal[2, i] * v[2])
+            c2 = c + ns + 1   # chordwise segments of the nascent row
+            a += W[i, c2 + 1] - W[i, c2] - W[i, (nc + 1) * ns + j]
+        A[i, p] = a

@@ -22,13 +22,21 @@ import taichi as ti
 
 
 @ti.func
+def _wing_gamma(r, j, nc, ns, gamma: ti.template()):
+    """Strength of ring row r in strip j within the wing block, rows 0..nc (the wing, then the
+    nascent row r = nc); zero outside it."""
+    g = 0.0
+    if r >= 0 and r <= nc and j >= 0 and j < ns:
+        g = gamma[ti.min(r, nc - 1) * ns + j]
+    return g
+
+
+@ti.func
 def _row_gamma(r, j, r0, r1, nc, ns, gamma: ti.template(), wake_gamma: ti.template()):
     g = 0.0
     if r >= r0 and r < r1 and j >= 0 and j < ns:
-        if r < nc:
-            g = gamma[r * ns + j]
-        elif r == nc:
-            g = gamma[(nc - 1) * ns + j]
+        if r <= nc:
+            g = _wing_gamma(r, j, nc, ns, gamma)
         else:
             g = wake_gamma[r - nc - 1, j]
     return g
@@ -49,16 +57,17 @@ def _vertex(L, j, nc, ring: ti.template(), shed_line: ti.template(), wake_lines:
 
 @ti.func
 def segment_loops(ring: ti.template(), gamma: ti.template(), shed_line: ti.template(),
-                  wake_lines: ti.template(), wake_gamma: ti.template(), r0, r1,
+                  wake_lines: ti.template(), wake_gamma: ti.template(), r0, r1, q0,
                   seg_a: ti.template(), seg_b: ti.template(), seg_g: ti.template()):
-    """The loops of build_segments, to be called at a kernel's top level."""
+    """The loops of build_segments, writing from slot q0 on; to be called at a kernel's top
+    level."""
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     nr = r1 - r0
     ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for m, j in ti.ndrange(nr + 1, ns):
         L = r0 + m
-        q = m * ns + j
+        q = q0 + m * ns + j
         a = _vertex(L, j, nc, ring, shed_line, wake_lines)
         b = _vertex(L, j + 1, nc, ring, shed_line, wake_lines)
         for k in ti.static(range(3)):
@@ -69,7 +78,7 @@ def segment_loops(ring: ti.template(), gamma: ti.template(), shed_line: ti.templ
     ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
     for m, j in ti.ndrange(nr, ns + 1):
         r = r0 + m
-        q = (nr + 1) * ns + m * (ns + 1) + j
+        q = q0 + (nr + 1) * ns + m * (ns + 1) + j
         a = _vertex(r, j, nc, ring, shed_line, wake_lines)
         b = _vertex(r + 1, j, nc, ring, shed_line, wake_lines)
         for k in ti.static(range(3)):
@@ -77,6 +86,20 @@ def segment_loops(ring: ti.template(), gamma: ti.template(), shed_line: ti.templ
             seg_b[k, q] = b[k]
         seg_g[q] = (_row_gamma(r, j - 1, r0, r1, nc, ns, gamma, wake_gamma)
                     - _row_gamma(r, j, r0, r1, nc, ns, gamma, wake_gamma))
+
+
+@ti.func
+def wing_strength_loops(gamma: ti.template(), nc, ns, seg_g: ti.template()):
+    """Strengths of the wing block, ring rows [0, nc+1) from slot 0 (the wing and its nascent
+    row, as segment_loops writes them with r0 = 0, r1 = nc+1), for new circulations gamma
+    with the positions left as they are. To be called at a kernel's top level."""
+    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    for L, j in ti.ndrange(nc + 2, ns):
+        seg_g[L * ns + j] = _wing_gamma(L, j, nc, ns, gamma) - _wing_gamma(L - 1, j, nc, ns, gamma)
+    ti.loop_config(serialize=True)
+    for r, j in ti.ndrange(nc + 1, ns + 1):
+        seg_g[(nc + 2) * ns + r * (ns + 1) + j] = (_wing_gamma(r, j - 1, nc, ns, gamma)
+                                                    - _wing_gamma(r, j, nc, ns, gamma))
 
 
 @ti.kernel
@@ -95,7 +118,13 @@ def build_segments(
     """Write the segments of ring rows [r0, r1) into seg_a, seg_b (3, >=n) and seg_g (>=n,),
     n = (r1-r0+1)*ns + (r1-r0)*(ns+1). ring: (3, nc+1, ns+1); gamma: (nc*ns,);
     shed_line: (3, ns+1); wake_lines: (3, capacity, ns+1); wake_gamma: (capacity, ns)."""
-    segment_loops(ring, gamma, shed_line, wake_lines, wake_gamma, r0, r1, seg_a, seg_b, seg_g)
+    segment_loops(ring, gamma, shed_line, wake_lines, wake_gamma, r0, r1, 0, seg_a, seg_b,
+                  seg_g)
+
+
+def wing_block_count(nc: int, ns: int) -> int:
+    """Segments of the wing block, ring rows [0, nc+1): the wing and its nascent row."""
+    return segment_count(nc + 1, ns)
 
 
 def segment_count(n_rows: int, ns: int) -> int:

@@ -20,31 +20,9 @@ panel's leading edge, the mid value at its middle (for one panel the ring value 
 the exact integral of the potential jump over a steady flat-plate loading, 3 c G / 4, the mid
 value 2/3). Both converge to the same load as the chordwise mesh is refined.
 
-Midpoints: spanwise midpoint (L, j), L = 0..nc-1, has index L*ns + j; chordwise midpoint
-(r, j), r = 0..nc-1, j = 0..ns, has index nc*ns + r*(ns+1) + j.
+The midpoints and their numbering are those of kernels/geometry.py (midpoint_loops).
 """
 import taichi as ti
-
-
-@ti.func
-def midpoint_loops(ring: ti.template(), ring_d: ti.template(), mid: ti.template(),
-                   mid_d: ti.template()):
-    """Midpoints (3, nc*ns + nc*(ns+1)) of the wing's bound segments and their velocities.
-    Loops to be called at a kernel's top level (kernels/fused.py)."""
-    nc = ring.shape[1] - 1
-    ns = ring.shape[2] - 1
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
-    for L, j in ti.ndrange(nc, ns):
-        q = L * ns + j
-        for k in ti.static(range(3)):
-            mid[k, q] = 0.5 * (ring[k, L, j] + ring[k, L, j + 1])
-            mid_d[k, q] = 0.5 * (ring_d[k, L, j] + ring_d[k, L, j + 1])
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
-    for r, j in ti.ndrange(nc, ns + 1):
-        q = nc * ns + r * (ns + 1) + j
-        for k in ti.static(range(3)):
-            mid[k, q] = 0.5 * (ring[k, r, j] + ring[k, r + 1, j])
-            mid_d[k, q] = 0.5 * (ring_d[k, r, j] + ring_d[k, r + 1, j])
 
 
 @ti.func
@@ -58,28 +36,17 @@ def _kj(rho_g, vinf: ti.template(), u_ind: ti.template(), mid: ti.template(),
     return f, r.cross(f)
 
 
-@ti.kernel
-def panel_loads(
-    X: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    mid: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    mid_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    u_ind: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    vinf: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    gamma: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    gamma_prev: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    normal: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    area: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    rho: ti.f64,
-    dt: ti.f64,
-    force: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    moment: ti.types.ndarray(dtype=ti.f64, ndim=2),
-):
+@ti.func
+def load_loop(X: ti.template(), ring: ti.template(), mid: ti.template(), mid_d: ti.template(),
+              u_ind: ti.template(), q0, vinf: ti.template(), gamma: ti.template(),
+              gamma_prev: ti.template(), normal: ti.template(), area: ti.template(), rho, dt,
+              force: ti.template(), moment: ti.template()):
     """Per-panel force (3, npan), N, and its moment about the aero-frame origin (3, npan), N m.
 
-    X: (3, nc+1, ns+1) panel vertices; ring: ring vertices; mid, mid_d, u_ind: midpoints of the
-    bound segments, their velocities and the induced velocity there; vinf: (3,) freestream;
-    gamma, gamma_prev: this and the committed step's ring circulations; dt: their interval.
+    X: (3, nc+1, ns+1) panel vertices; ring: ring vertices; mid, mid_d, u_ind: the bound
+    segments' midpoints (from column q0 on, kernels/geometry.py), their velocities and the
+    induced velocity there; vinf: (3,) freestream; gamma, gamma_prev: this and the committed
+    step's ring circulations; dt: their interval. A loop to be called at a kernel's top level.
     """
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
@@ -92,13 +59,15 @@ def panel_loads(
         v01 = ti.Vector([ring[0, i, j + 1], ring[1, i, j + 1], ring[2, i, j + 1]])
         v11 = ti.Vector([ring[0, i + 1, j + 1], ring[1, i + 1, j + 1], ring[2, i + 1, j + 1]])
         v10 = ti.Vector([ring[0, i + 1, j], ring[1, i + 1, j], ring[2, i + 1, j]])
-        f, m = _kj(rho_g, vinf, u_ind, mid, mid_d, i * ns + j, v00, v01)
-        f2, m2 = _kj(rho_g, vinf, u_ind, mid, mid_d, nc * ns + i * (ns + 1) + j + 1, v01, v11)
-        f3, m3 = _kj(rho_g, vinf, u_ind, mid, mid_d, nc * ns + i * (ns + 1) + j, v10, v00)
+        f, m = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + i * ns + j, v00, v01)
+        f2, m2 = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + nc * ns + i * (ns + 1) + j + 1, v01,
+                    v11)
+        f3, m3 = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + nc * ns + i * (ns + 1) + j, v10,
+                    v00)
         f += f2 + f3
         m += m2 + m3
         if i < nc - 1:
-            f4, m4 = _kj(rho_g, vinf, u_ind, mid, mid_d, (i + 1) * ns + j, v11, v10)
+            f4, m4 = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + (i + 1) * ns + j, v11, v10)
             f += f4
             m += m4
         n = ti.Vector([normal[0, p], normal[1, p], normal[2, p]])

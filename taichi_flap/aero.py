@@ -44,7 +44,7 @@ import numpy as np
 
 from . import runtime
 from .errors import NumericalError
-from .kernels import biot_savart, fused, lattice, loads, wake
+from .kernels import biot_savart, fused, lattice, wake
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
 
@@ -112,26 +112,25 @@ class VortexLattice:
         if sfrac.shape != (ns,):
             raise ValueError(f"span_fraction needs {ns} entries")
         self.s_frac = np.ascontiguousarray(sfrac)
-        # geometry scratch
-        self.ring = np.zeros((3, nc + 1, ns + 1))
-        self.ring_d = np.zeros_like(self.ring)
-        self.colloc = np.zeros((3, npan))
-        self.colloc_d = np.zeros((3, npan))
+        # scratch of an evaluation (kernels/fused.py): points are the collocation points, then
+        # the bound segments' midpoints; the segment table holds the wing block, then the wake
+        nmid = nc * ns + nc * (ns + 1)
+        self.ring_d = np.zeros((3, nc + 1, ns + 1))
+        self.pts = np.zeros((3, npan + nmid))
+        self.pts_d = np.zeros((3, npan + nmid))
+        self.u = np.zeros((3, npan + nmid))
         self.normal = np.zeros((3, npan))
         self.area = np.zeros(npan)
         self.A = np.zeros((npan, npan))
-        self.shed_line = np.zeros((3, ns + 1))
-        nmid = nc * ns + nc * (ns + 1)
-        self.mid = np.zeros((3, nmid))
-        self.mid_d = np.zeros((3, nmid))
-        self.u_mid = np.zeros((3, nmid))
-        self.u_col = np.zeros((3, npan))
+        self.rhs = np.zeros(npan)
+        self.n_block = lattice.wing_block_count(nc, ns)
+        self.W = np.zeros((npan, self.n_block))
         # wake: material lines newest first; row k ends on line k (row 0 starts on shed_line)
         self.wake_lines = np.zeros((3, cap, ns + 1))
         self.wake_gamma = np.zeros((cap, ns))
         self.n_rows = 0
         self.u_wake = np.zeros((3, cap * (ns + 1)))
-        nseg = lattice.segment_count(nc + 1 + cap, ns)
+        nseg = self.n_block + lattice.segment_count(cap, ns)
         self.seg_a = np.zeros((3, nseg))
         self.seg_b = np.zeros((3, nseg))
         self.seg_g = np.zeros(nseg)
@@ -178,44 +177,38 @@ class VortexLattice:
         n = self.steps
         tau = 0.0 if n == 0 else (n - 1 - ((n - 1) // cfg.shed_every) * cfg.shed_every) * cfg.dt
         travel = cfg.shed_offset * cfg.dt + tau * tau / (2.0 * cfg.shed_every * cfg.dt)
-        # geometry, shed line, bound-segment midpoints and influence matrix: one launch
-        fused.prepare_wing(X, Xd, self.s_frac, self.v_inf, travel, self.rc4, self.sym, self.ring,
-                           self.ring_d, self.colloc, self.colloc_d, self.normal, self.area,
-                           self.mid, self.mid_d, self.shed_line, self.A)
-        # wake-induced velocity at the collocation points (shed rows only; the nascent row
-        # belongs to the unknowns through the matrix)
-        if self.n_rows > 0:
-            self._lattice_velocity(self.ring, self.gamma_prev, self.shed_line, nc + 1,
-                                   self.colloc, npan, self.u_col)
-        else:
-            self.u_col.fill(0.0)
-        # no normal flow through the wing: A gamma = -(v_inf - v_motion + v_wake) . n
-        rhs = -np.einsum("kp,kp->p", self.normal,
-                         self.v_inf[:, None] - self.colloc_d + self.u_col)
+        # geometry, segment table, the wake's velocity at the collocation points and the
+        # midpoints, influence matrix and right-hand side: one launch
+        ring = np.empty((3, nc + 1, ns + 1))
+        shed_line = np.empty((3, ns + 1))
+        fused.before_solve(X, Xd, self.s_frac, self.v_inf, travel, self.rc4, self.sym, ring,
+                           self.ring_d, shed_line, self.pts, self.pts_d, self.normal, self.area,
+                           self.gamma_prev, self.wake_lines, self.wake_gamma, self.n_rows,
+                           self.seg_a, self.seg_b, self.seg_g, self.W, self.u, self.partial,
+                           self.A, self.rhs)
         t = self.steps * self.cfg.dt
-        if not (np.all(np.isfinite(self.A)) and np.all(np.isfinite(rhs))):
+        if not (np.isfinite(self.A).all() and np.isfinite(self.rhs).all()):
             raise NumericalError(self.steps, t, "non-finite influence matrix or right-hand side")
         try:
-            gamma = np.linalg.solve(self.A, rhs)
+            gamma = np.linalg.solve(self.A, self.rhs)
         except np.linalg.LinAlgError as exc:
             raise NumericalError(self.steps, t, f"singular influence matrix ({exc})") from None
-        # loads: velocity at the bound segments' midpoints due to everything
-        self._lattice_velocity(self.ring, gamma, self.shed_line, 0, self.mid, self.mid.shape[1],
-                               self.u_mid)
-        fp = np.zeros((3, npan))
-        mp = np.zeros((3, npan))
-        loads.panel_loads(X, self.ring, self.mid, self.mid_d, self.u_mid, self.v_inf, gamma,
-                          self.gamma_prev, self.normal, self.area, self.cfg.rho, self.cfg.dt,
-                          fp, mp)
+        # loads: the wing's own velocity at the midpoints, Kutta-Joukowski and dphi/dt
+        fp = np.empty((3, npan))
+        mp = np.empty((3, npan))
+        fused.after_solve(X, ring, gamma, self.gamma_prev, self.v_inf, self.rc4, self.sym,
+                          self.cfg.rho, self.cfg.dt, self.pts, self.pts_d, self.normal, self.area,
+                          self.seg_a, self.seg_b, self.seg_g, self.u, fp, mp)
         force = fp.sum(axis=1)
         moment = mp.sum(axis=1)
         if self.sym:
             # the mirror half: F' = M F, and the moment (a pseudovector) M' = -M (r x F)
             force = force + _MIRROR * force
             moment = moment - _MIRROR * moment
-        if not (np.all(np.isfinite(gamma)) and np.all(np.isfinite(fp))):
+        if not (np.isfinite(gamma).all() and np.isfinite(force).all()
+                and np.isfinite(moment).all()):
             raise NumericalError(self.steps, t, "non-finite circulation or load")
-        return AeroLoads(gamma, fp, mp, force, moment, self.ring.copy(), self.shed_line.copy())
+        return AeroLoads(gamma, fp, mp, force, moment, ring, shed_line)
 
     def advance(self, result: AeroLoads) -> None:
         """Commit an evaluated step: circulation history, shedding, roll-up, convection."""
@@ -250,6 +243,16 @@ class VortexLattice:
         self.n_rows = keep + 1
 
     # ------------------------------------------------------------------ queries
+    @property
+    def colloc(self) -> np.ndarray:
+        """(3, npan) collocation points of the last evaluation, m (aero frame)."""
+        return self.pts[:, : self.nc * self.ns]
+
+    @property
+    def colloc_d(self) -> np.ndarray:
+        """(3, npan) their velocities, m/s."""
+        return self.pts_d[:, : self.nc * self.ns]
+
     def induced_velocity(self, points, result: AeroLoads | None = None) -> np.ndarray:
         """Velocity (3, n) induced by wing, nascent row, wake and images at points (3, n), m,
         for the wing state of ``result`` (default: the last committed one) and the current
