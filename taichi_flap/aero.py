@@ -41,12 +41,24 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import taichi as ti
 
 from . import runtime
 from .errors import NumericalError
 from .kernels import biot_savart, fused, lattice, wake
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
+
+
+def _taichi(shape_or_values):
+    """A float64 Taichi ndarray: zeros of a shape, or a copy of a NumPy array."""
+    if isinstance(shape_or_values, tuple):
+        a = ti.ndarray(dtype=ti.f64, shape=shape_or_values)
+        a.fill(0.0)
+    else:
+        a = ti.ndarray(dtype=ti.f64, shape=shape_or_values.shape)
+        a.from_numpy(np.ascontiguousarray(shape_or_values, dtype=np.float64))
+    return a
 
 
 @dataclass(frozen=True)
@@ -111,30 +123,33 @@ class VortexLattice:
         sfrac = np.full(ns, 0.5) if cfg.span_fraction is None else np.asarray(cfg.span_fraction, f)
         if sfrac.shape != (ns,):
             raise ValueError(f"span_fraction needs {ns} entries")
-        self.s_frac = np.ascontiguousarray(sfrac)
-        # scratch of an evaluation (kernels/fused.py): points are the collocation points, then
-        # the bound segments' midpoints; the segment table holds the wing block, then the wake
+        # scratch of an evaluation (kernels/fused.py), Taichi-owned: the kernels alone touch it,
+        # and a Taichi ndarray costs half as much as a NumPy array to pass to a launch. The
+        # points are the collocation points, then the bound segments' midpoints; the segment
+        # table holds the wing block, then the wake.
         nmid = nc * ns + nc * (ns + 1)
-        self.ring_d = np.zeros((3, nc + 1, ns + 1))
-        self.pts = np.zeros((3, npan + nmid))
-        self.pts_d = np.zeros((3, npan + nmid))
-        self.u = np.zeros((3, npan + nmid))
-        self.normal = np.zeros((3, npan))
-        self.area = np.zeros(npan)
+        self.n_block = lattice.wing_block_count(nc, ns)
+        nseg = self.n_block + lattice.segment_count(cap, ns)
+        self.s_frac = _taichi(np.ascontiguousarray(sfrac))
+        self.v_inf_k = _taichi(self.v_inf)
+        self.ring_d = _taichi((3, nc + 1, ns + 1))
+        self.pts = _taichi((3, npan + nmid))
+        self.pts_d = _taichi((3, npan + nmid))
+        self.u = _taichi((3, npan + nmid))
+        self.normal = _taichi((3, npan))
+        self.area = _taichi((npan,))
+        self.W = _taichi((npan, self.n_block))
+        self.seg_a = _taichi((3, nseg))
+        self.seg_b = _taichi((3, nseg))
+        self.seg_g = _taichi((nseg,))
+        self.partial = _taichi((biot_savart.MAX_CHUNKS, 3, biot_savart.FEW_POINTS))
+        # exchanged with NumPy: the linear system, and the wake (shifted at each shedding)
         self.A = np.zeros((npan, npan))
         self.rhs = np.zeros(npan)
-        self.n_block = lattice.wing_block_count(nc, ns)
-        self.W = np.zeros((npan, self.n_block))
-        # wake: material lines newest first; row k ends on line k (row 0 starts on shed_line)
         self.wake_lines = np.zeros((3, cap, ns + 1))
         self.wake_gamma = np.zeros((cap, ns))
         self.n_rows = 0
         self.u_wake = np.zeros((3, cap * (ns + 1)))
-        nseg = self.n_block + lattice.segment_count(cap, ns)
-        self.seg_a = np.zeros((3, nseg))
-        self.seg_b = np.zeros((3, nseg))
-        self.seg_g = np.zeros(nseg)
-        self.partial = np.zeros((biot_savart.MAX_CHUNKS, 3, biot_savart.FEW_POINTS))
         self.gamma_prev = np.zeros(npan)
         self.steps = 0          # committed steps
         self.last: AeroLoads | None = None
@@ -181,7 +196,7 @@ class VortexLattice:
         # midpoints, influence matrix and right-hand side: one launch
         ring = np.empty((3, nc + 1, ns + 1))
         shed_line = np.empty((3, ns + 1))
-        fused.before_solve(X, Xd, self.s_frac, self.v_inf, travel, self.rc4, self.sym, ring,
+        fused.before_solve(X, Xd, self.s_frac, self.v_inf_k, travel, self.rc4, self.sym, ring,
                            self.ring_d, shed_line, self.pts, self.pts_d, self.normal, self.area,
                            self.gamma_prev, self.wake_lines, self.wake_gamma, self.n_rows,
                            self.seg_a, self.seg_b, self.seg_g, self.W, self.u, self.partial,
@@ -196,7 +211,7 @@ class VortexLattice:
         # loads: the wing's own velocity at the midpoints, Kutta-Joukowski and dphi/dt
         fp = np.empty((3, npan))
         mp = np.empty((3, npan))
-        fused.after_solve(X, ring, gamma, self.gamma_prev, self.v_inf, self.rc4, self.sym,
+        fused.after_solve(X, ring, gamma, self.gamma_prev, self.v_inf_k, self.rc4, self.sym,
                           self.cfg.rho, self.cfg.dt, self.pts, self.pts_d, self.normal, self.area,
                           self.seg_a, self.seg_b, self.seg_g, self.u, fp, mp)
         force = fp.sum(axis=1)
@@ -243,15 +258,12 @@ class VortexLattice:
         self.n_rows = keep + 1
 
     # ------------------------------------------------------------------ queries
-    @property
-    def colloc(self) -> np.ndarray:
-        """(3, npan) collocation points of the last evaluation, m (aero frame)."""
-        return self.pts[:, : self.nc * self.ns]
-
-    @property
-    def colloc_d(self) -> np.ndarray:
-        """(3, npan) their velocities, m/s."""
-        return self.pts_d[:, : self.nc * self.ns]
+    def panels(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(colloc, colloc_d, normal), each (3, npan), of the last evaluation: collocation
+        points m, their velocities m/s and unit normals (aero frame). Copies."""
+        npan = self.nc * self.ns
+        return (self.pts.to_numpy()[:, :npan], self.pts_d.to_numpy()[:, :npan],
+                self.normal.to_numpy())
 
     def induced_velocity(self, points, result: AeroLoads | None = None) -> np.ndarray:
         """Velocity (3, n) induced by wing, nascent row, wake and images at points (3, n), m,
@@ -273,7 +285,7 @@ class VortexLattice:
         result = result or self.last
         nc, ns = self.nc, self.ns
         self._segments(result.ring, result.gamma, result.shed_line, 0)
-        sp = self.seg_g[: (nc + 1 + self.n_rows + 1) * ns].reshape(-1, ns)
+        sp = self.seg_g.to_numpy()[: (nc + 1 + self.n_rows + 1) * ns].reshape(-1, ns)
         return sp[:nc].sum(axis=0), sp[nc:].sum(axis=0)
 
     def wake_geometry(self) -> tuple[np.ndarray, np.ndarray]:

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import aero, integrate, multibody as mb, wing
+from . import aero, integrate, multibody as mb, trajectory, wing
 from .errors import NumericalError
 
 JOINTS = ("th_a", "beta", "eta", "th")
@@ -102,6 +102,7 @@ class Coupled:
             wake_rows=max(1, int(round(sc.wake_periods * sc.shed_per_period))),
             span_fraction=tuple(frac), shed_offset=sc.shed_offset)
         self.vl = aero.VortexLattice(cfg)
+        self.joints = trajectory.Stacked(sc.joints[name] for name in JOINTS)
         self.pending = None            # loads of the last evaluation at the committed time
         self.last = {}
 
@@ -109,8 +110,7 @@ class Coupled:
         """q, qd with the prescribed coordinates set from the trajectories at t; qdd for them."""
         q, qd = q.copy(), qd.copy()
         qdd = np.zeros(mb.NQ)
-        for k, name in enumerate(JOINTS):
-            q[3 + k], qd[3 + k], qdd[3 + k] = self.sc.joints[name](t)
+        q[3:], qd[3:], qdd[3:] = self.joints(t)
         return q, qd, qdd
 
     def accel(self, t, q, qd, free, keep: bool):
@@ -130,7 +130,7 @@ class Coupled:
         # both wings: the right one adds the same generalised force in planar coordinates
         tau_air = 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
                                                  loads.moment_panel.sum(axis=1))
-        M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd)
+        M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
         qdd, _ = mb.solve_partitioned(M, h_nograv + h_grav - tau_air, free, qdd_p,
                                       np.zeros(mb.NQ))
         if not np.all(np.isfinite(qdd)):

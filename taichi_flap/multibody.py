@@ -181,9 +181,10 @@ def _links(model: Model, P: Poses):
             ("W", model.wing, P.R_W, P.p_W, P.c_W, 2.0))
 
 
-def dynamics_parts(model: Model, q, qd):
+def dynamics_parts(model: Model, q, qd, P: Poses | None = None):
     """(M (7, 7), h_inertial (7,), h_gravity (7,)): the mass matrix, the Coriolis and
     centrifugal part of h and its gravity part dV/dq (eq. 2), for the whole butterfly.
+    P: the poses at q when the caller has them already.
 
     h_inertial projects the Newton-Euler bias forces of every link on its Jacobians:
     sum_L J_v^T m a_bias + J_w^T (I alpha_bias + omega x I omega), a_bias and alpha_bias the
@@ -191,7 +192,7 @@ def dynamics_parts(model: Model, q, qd):
     """
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
-    P = poses(model, q)
+    P = poses(model, q) if P is None else P
     M = np.zeros((NQ, NQ))
     h = np.zeros(NQ)
     grav = np.zeros(NQ)

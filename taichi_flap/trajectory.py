@@ -38,6 +38,33 @@ class Fourier:
         return min(v), max(v)
 
 
+class Stacked:
+    """Several Fourier series of one period evaluated together: one cos/sin of the harmonics
+    per call instead of one per joint (a butterfly step evaluates four joints twice)."""
+
+    def __init__(self, series):
+        series = list(series)
+        self.period = series[0].period
+        if any(f.period != self.period for f in series):
+            raise ValueError("stacked series need one period")
+        K = max(max(len(f.cos), len(f.sin)) for f in series)
+        self.mean = np.array([f.mean for f in series])
+        self.a = np.zeros((len(series), K))
+        self.b = np.zeros((len(series), K))
+        for n, f in enumerate(series):
+            self.a[n, :len(f.cos)] = f.cos
+            self.b[n, :len(f.sin)] = f.sin
+        self.kw = np.arange(1, K + 1) * (2.0 * np.pi / self.period)
+
+    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(angles rad, rates rad/s, accelerations rad/s^2), each (n,), at t."""
+        ph = self.kw * t
+        c, s = np.cos(ph), np.sin(ph)
+        ac, bs = self.a * c, self.b * s
+        return (self.mean + (ac + bs).sum(axis=1), (self.b * c - self.a * s) @ self.kw,
+                -((ac + bs) @ (self.kw * self.kw)))
+
+
 def fit(fn, period: float, harmonics: int, n: int = 4096) -> Fourier:
     """Least-squares Fourier series of a periodic function fn(t) (rad) over one period."""
     t = np.linspace(0.0, period, n, endpoint=False)

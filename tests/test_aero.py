@@ -31,9 +31,10 @@ def test_no_flow_through_the_wing_at_the_collocation_points():
     for n in range(12):
         X, Xd = sc.motion.place(X_W, n * sc.dt)
         res = vl.evaluate(X, Xd)
-        u = vl.induced_velocity(vl.colloc, res)
-        rel = vl.v_inf[:, None] + u - vl.colloc_d
-        vn = np.einsum("kp,kp->p", rel, vl.normal)
+        colloc, colloc_d, normal = vl.panels()
+        u = vl.induced_velocity(colloc, res)
+        rel = vl.v_inf[:, None] + u - colloc_d
+        vn = np.einsum("kp,kp->p", rel, normal)
         assert np.max(np.abs(vn)) < 1e-10 * sc.speed
         vl.advance(res)
 

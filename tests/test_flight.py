@@ -36,6 +36,21 @@ def test_fourier_trajectory_derivatives_are_analytic():
     assert add == pytest.approx((f(t + h)[1] - f(t - h)[1]) / (2 * h), rel=1e-6)
 
 
+def test_stacked_trajectories_are_each_series_with_analytic_derivatives():
+    """Joints evaluated together (series of different lengths) give each series' own value,
+    and their rates and accelerations are the derivatives of the angles."""
+    fs = [trajectory.Fourier(0.1, (0.3, -0.05), (0.2, 0.01), 0.096),
+          trajectory.Fourier(-0.4, (0.0, 0.0, 0.02), (), 0.096),
+          trajectory.Fourier(0.0, (), (0.7,), 0.096)]
+    st = trajectory.Stacked(fs)
+    t, h = 0.047, 1e-6
+    q, qd, qdd = st(t)
+    for k, f in enumerate(fs):
+        assert np.allclose((q[k], qd[k], qdd[k]), f(t), rtol=1e-12, atol=1e-12)
+    assert np.allclose(qd, (st(t + h)[0] - st(t - h)[0]) / (2 * h), rtol=1e-7)
+    assert np.allclose(qdd, (st(t + h)[1] - st(t - h)[1]) / (2 * h), rtol=1e-6)
+
+
 def test_warped_stroke_has_the_papers_extremes_and_reversal():
     """beta: top 60 deg at t = 0, bottom -20 deg at the reversal t = 0.055 s of T = 0.096 s."""
     f = butterfly.warped_cosine(60.0, -20.0, 0.096, 0.055)
