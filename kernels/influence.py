@@ -36,23 +36,30 @@ def influence_loops(seg_a: ti.template(), seg_b: ti.template(), colloc: ti.templ
     npan = nc * ns
     n_block = (nc + 2) * ns + (nc + 1) * (ns + 1)
     ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
-    for i, s in ti.ndrange(npan, n_block):
+    for i in range(npan):
         px = colloc[0, i]
         py = colloc[1, i]
         pz = colloc[2, i]
-        ax = seg_a[0, s]
-        ay = seg_a[1, s]
-        az = seg_a[2, s]
-        bx = seg_b[0, s]
-        by = seg_b[1, s]
-        bz = seg_b[2, s]
-        vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, 1.0, rc4)
+        nx = normal[0, i]
+        ny = normal[1, i]
+        nz = normal[2, i]
+        # the inner loops vectorise over segments (the symmetry test stays outside them)
         if symmetric != 0:
-            wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, 1.0, rc4)
-            vx += wx
-            vy -= wy
-            vz += wz
-        W[i, s] = FOUR_PI_INV * (normal[0, i] * vx + normal[1, i] * vy + normal[2, i] * vz)
+            for s in range(n_block):
+                ax = seg_a[0, s]
+                ay = seg_a[1, s]
+                az = seg_a[2, s]
+                bx = seg_b[0, s]
+                by = seg_b[1, s]
+                bz = seg_b[2, s]
+                vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, 1.0, rc4)
+                wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, 1.0, rc4)
+                W[i, s] = FOUR_PI_INV * (nx * (vx + wx) + ny * (vy - wy) + nz * (vz + wz))
+        else:
+            for s in range(n_block):
+                vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
+                                              seg_b[0, s], seg_b[1, s], seg_b[2, s], 1.0, rc4)
+                W[i, s] = FOUR_PI_INV * (nx * vx + ny * vy + nz * vz)
     ch0 = (nc + 2) * ns
     ti.loop_config(serialize=True)
     for i, p in ti.ndrange(npan, npan):

@@ -45,7 +45,7 @@ import taichi as ti
 
 from . import runtime
 from .errors import NumericalError
-from .kernels import biot_savart, fused, lattice, wake
+from .kernels import biot_savart, fused, lattice
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
 
@@ -244,7 +244,9 @@ class VortexLattice:
         # every step, each material vertex moves with the freestream plus the induced velocity
         # found at the last shedding (zero for a prescribed wake): the roll-up is evaluated
         # once per shedding interval but applied smoothly, so that the wake never jumps
-        wake.displace(flat, self.n_rows * (ns + 1), self.u_wake, cfg.dt, self.v_inf_dt)
+        # (a NumPy axpy on the wake's few hundred vertices: a kernel launch costs more)
+        npts = self.n_rows * (ns + 1)
+        flat[:, :npts] += cfg.dt * self.u_wake[:, :npts] + self.v_inf_dt[:, None]
 
     def _shed(self, result: AeroLoads) -> None:
         """The shed line becomes material wake line 0 and a new row, carrying the current TE

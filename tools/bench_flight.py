@@ -1,19 +1,27 @@
 """Seconds per flapping period of the butterfly at the paper's resolution, and where they go.
 
-The tethered scene (scenes/tethered.yaml): 1000 steps a period, modified Euler (two
-evaluations a step), 10 x 4 panels per wing, a wake row shed every T/20 and kept for two
-periods. It runs the warm-up periods (the wake then has its full length) and times one more
-period, first plainly, then under cProfile to split the time among Taichi kernels (the
-kernels' own work), Taichi's argument handling around each launch, the multibody model and
-the rest. The target is <= 2 s a period on a 2-core machine; nothing here passes or fails.
+Both shipped scenes at their own settings: 1000 steps a period, 10 x 4 panels per wing, a
+wake row shed every T/20 and kept for two periods. Each runs its two warm-up periods (the
+wake then has its full length) and one recorded period, which is timed on its own:
 
-    python tools/bench_flight.py [--quick]      # --quick: 100 steps a period
+- tethered (scenes/tethered.yaml): every coordinate is prescribed, so modified Euler's
+  corrector evaluation would change nothing and the loop makes one evaluation a step;
+- free flight (scenes/free_flight.yaml): the thorax is free, two evaluations a step.
+
+Each is run --repeat times (the machine is noisy; the minimum is the figure least disturbed
+by other load, the median the typical one). Then one tethered period runs under cProfile to
+split the time among the Taichi kernels' own work, Taichi's argument handling around each
+launch, the multibody model and the rest. The target is <= 2 s a period on a 2-core
+machine; nothing here passes or fails.
+
+    python tools/bench_flight.py [--quick] [--repeat N]     # --quick: 100 steps a period
 """
 from __future__ import annotations
 
 import argparse
 import cProfile
 import pstats
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -28,22 +36,50 @@ runtime.ensure()
 from taichi_flap import flight, scene  # noqa: E402
 
 
+def load(name: str, spp: int, warmup: int = 2):
+    return scene.load(ROOT / "scenes" / f"{name}.yaml",
+                      {"time": {"steps_per_period": spp, "periods": 1, "warmup_periods": warmup}})
+
+
+def recorded_period_seconds(sc) -> float:
+    """Wall time of the recorded period (after the warm-up) of one run of sc."""
+    n_warm = sc.warmup_periods * sc.steps_per_period
+    marks = {}
+
+    def progress(done, total):
+        if done == n_warm:
+            marks["start"] = time.perf_counter()
+        marks["end"] = time.perf_counter()
+
+    run = flight.run(sc, progress=progress)
+    if run.error:
+        raise SystemExit(f"{sc.name}: {run.error}")
+    return marks["end"] - marks["start"]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
     spp = 100 if args.quick else 1000
-    over = {"time": {"steps_per_period": spp, "periods": 1, "warmup_periods": 2}}
-    sc = scene.load(ROOT / "scenes" / "tethered.yaml", over)
-    flight.run(scene.load(ROOT / "scenes" / "tethered.yaml",
-                          {"time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0}}))
-    t0 = time.perf_counter()
-    run = flight.run(sc)
-    wall = time.perf_counter() - t0
-    per_period = wall / (sc.warmup_periods + sc.periods)
+    for name in ("tethered", "free_flight"):      # compile the kernels
+        flight.run(load(name, 20, warmup=0))
+    sc = load("tethered", spp)
+    print(f"butterfly, {spp} steps a period, {sc.nc} x {sc.ns} panels per wing, "
+          f"{sc.shed_per_period} sheddings a period, wake {sc.wake_periods} periods; "
+          f"seconds per recorded period, {args.repeat} runs each (target <= 2):")
+    res = {}
+    for name, evals in (("tethered", 1), ("free_flight", 2)):
+        ts = [recorded_period_seconds(load(name, spp)) for _ in range(args.repeat)]
+        res[name] = ts
+        print(f"  {name:12s} min {min(ts):5.2f}  median {statistics.median(ts):5.2f}  "
+              f"({evals} evaluation{'s' if evals > 1 else ''} a step)")
+    ratio = min(res["free_flight"]) / min(res["tethered"])
+    print(f"  free flight / tethered (min): {ratio:.2f}")
+
     prof = cProfile.Profile()
-    sc1 = scene.load(ROOT / "scenes" / "tethered.yaml",
-                     {"time": {"steps_per_period": spp, "periods": 1, "warmup_periods": 0}})
+    sc1 = load("tethered", spp, warmup=0)
     prof.enable()
     flight.run(sc1)
     prof.disable()
@@ -60,14 +96,10 @@ def main():
             groups["multibody"] += tt
         else:
             groups["NumPy / rest"] += tt
-    print(f"tethered butterfly, {spp} steps a period, {sc.nc} x {sc.ns} panels per wing, "
-          f"{sc.shed_per_period} sheddings a period, wake {sc.wake_periods} periods")
-    print(f"seconds per flapping period: {per_period:.2f} (target <= 2 on 2 cores; "
-          f"{wall:.1f} s for {sc.warmup_periods + sc.periods} periods)")
-    print(f"profile of one period (under cProfile, {total:.2f} s):")
+    print(f"profile of one tethered period from rest (under cProfile, which inflates Python; "
+          f"{total:.2f} s):")
     for k, v in groups.items():
         print(f"  {k:34s} {v:6.2f} s  {100 * v / total:5.1f} %")
-    print(f"mean L = {run.summary['mean_L']:.3e} N (a check that the run is the real one)")
 
 
 if __name__ == "__main__":
