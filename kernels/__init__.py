@@ -1,7 +1,8 @@
 """Taichi kernels of the vortex-lattice engine, installed as ``taichi_flap.kernels``.
 
 These modules hold Taichi kernels and functions only: no YAML, no files, no plotting, no
-``ti.init`` (that is ``taichi_flap.runtime``). Arrays are NumPy arrays passed as Taichi
-ndarrays, laid out component-major: a set of n points is a (3, n) float64 array, so that
-each component is contiguous and the inner loops vectorise.
+``ti.init`` (that is ``taichi_flap.runtime``). Arrays are ndarray arguments, NumPy arrays
+or Taichi-owned ndarrays alike (the solver keeps its scratch in the latter), laid out
+component-major: a set of n points is a (3, n) float64 array, so that each component is
+contiguous and the inner loops vectorise.
 """

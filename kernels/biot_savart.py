@@ -169,9 +169,12 @@ def velocity_at_points(
     symmetric != 0 adds the image system in the plane y = 0.
 
     The parallel loop runs over (point, chunk of segments) pairs: with few points (a wing's
-    collocation points) a loop over points alone kept one core idle (measured: half the rate
-    at 52 points), so below FEW_POINTS points the segments are split into up to MAX_CHUNKS
-    chunks. The chunk sums go to the scratch ``partial`` (MAX_CHUNKS, 3, FEW_POINTS) and are
-    added in a fixed order, so that results are the same bit for bit from run to run.
+    collocation points) a loop over points alone gives a GPU, or a CPU with many cores, too
+    few items to spread, so below FEW_POINTS points the segments are split into up to
+    MAX_CHUNKS chunks. The chunk sums go to the scratch ``partial`` (MAX_CHUNKS, 3,
+    FEW_POINTS) and are added in a fixed order, so that results are the same bit for bit from
+    run to run. (On the 2-core development machine Taichi's CPU thread pool runs a wing-sized
+    sum, a few hundred items, on one worker whatever the chunking: CPU time / wall time 1.0
+    at 124 points; the second core joins from about a thousand items on.)
     """
     velocity_loops(pts, 0, n_pts, seg_a, seg_b, seg_g, 0, n_seg, rc4, symmetric, out, partial)

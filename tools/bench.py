@@ -303,9 +303,10 @@ def step_evals(vl):
     nc, ns, R = vl.nc, vl.ns, vl.n_rows
     f = 2 if vl.sym else 1
     npan = nc * ns
-    nmid = vl.mid.shape[1]
-    ev = f * (npan * lattice.segment_count(R, ns) * (R > 0)
-              + nmid * lattice.segment_count(nc + 1 + R, ns))
+    nmid = vl.pts.shape[1] - npan
+    # the wake block at collocation points and midpoints, then the wing block at both (the
+    # influence matrix at the former, the loads at the latter); kernels/fused.py
+    ev = f * ((npan + nmid) * lattice.segment_count(R, ns) + (npan + nmid) * vl.n_block)
     adv = f * (R * (ns + 1) * lattice.segment_count(nc + 1 + R, ns)) if vl.cfg.free_wake else 0
     return ev, adv
 

@@ -9,9 +9,9 @@ wake then has its full length) and one recorded period, which is timed on its ow
 - free flight (scenes/free_flight.yaml): the thorax is free, two evaluations a step.
 
 Each is run --repeat times (the machine is noisy; the minimum is the figure least disturbed
-by other load, the median the typical one). Then one tethered period runs under cProfile to
-split the time among the Taichi kernels' own work, Taichi's argument handling around each
-launch, the multibody model and the rest. The target is <= 2 s a period on a 2-core
+by other load, the median the typical one). Then one tethered run is split among the Taichi
+launches (the kernels' own work and Taichi's handling of their arguments), the LAPACK
+solve, the multibody model and the rest. The target is <= 2 s a period on a 2-core
 machine; nothing here passes or fails.
 
     python tools/bench_flight.py [--quick] [--repeat N]     # --quick: 100 steps a period
@@ -19,8 +19,6 @@ machine; nothing here passes or fails.
 from __future__ import annotations
 
 import argparse
-import cProfile
-import pstats
 import statistics
 import sys
 import time
@@ -78,29 +76,56 @@ def main():
     ratio = min(res["free_flight"]) / min(res["tethered"])
     print(f"  free flight / tethered (min): {ratio:.2f}")
 
-    prof = cProfile.Profile()
-    sc1 = load("tethered", spp, warmup=0)
-    prof.enable()
-    flight.run(sc1)
-    prof.disable()
-    st = pstats.Stats(prof)
-    total = st.total_tt
-    groups = {"Taichi kernels (launch_kernel)": 0.0, "Taichi argument handling": 0.0,
-              "multibody": 0.0, "NumPy / rest": 0.0}
-    for (file, _, fn), (_, _, tt, _, _) in st.stats.items():
-        if fn.endswith("launch_kernel}") or "taichi_python.launch_kernel" in fn:
-            groups["Taichi kernels (launch_kernel)"] += tt
-        elif "taichi" in file and "taichi_flap" not in file:
-            groups["Taichi argument handling"] += tt
-        elif file.endswith("multibody.py"):
-            groups["multibody"] += tt
-        else:
-            groups["NumPy / rest"] += tt
-    print(f"profile of one tethered period from rest (under cProfile, which inflates Python; "
-          f"{total:.2f} s):")
-    for k, v in groups.items():
-        print(f"  {k:34s} {v:6.2f} s  {100 * v / total:5.1f} %")
+    sc = load("tethered", spp)
+    shares = breakdown(sc)
+    total = shares.pop("total")
+    print(f"where a tethered run's {total:.2f} s go ({sc.warmup_periods} + {sc.periods} periods, "
+          f"functions timed in place):")
+    for k, v in shares.items():
+        print(f"  {k:44s} {v:6.2f} s  {100 * v / total:5.1f} %")
 
+
+def breakdown(sc) -> dict:
+    """Seconds of one run of sc in the Taichi launches (kernels and argument handling), the
+    LAPACK solve, the multibody model and the rest, by wrapping those functions with timers
+    for the run (cProfile would inflate the Python side several times over)."""
+    from taichi_flap import aero, multibody
+    from taichi_flap.kernels import fused
+    spent = {"Taichi launches (kernels + argument handling)": 0.0, "LAPACK solve": 0.0,
+             "multibody (taichi_flap/multibody.py)": 0.0}
+    targets = [(fused, n, "Taichi launches (kernels + argument handling)")
+               for n in ("before_solve", "after_solve", "lattice_velocity")]
+    targets += [(aero.np.linalg, "solve", "LAPACK solve")]
+    targets += [(multibody, n, "multibody (taichi_flap/multibody.py)")
+                for n in ("poses", "dynamics_parts", "point_jacobian", "angular_jacobian",
+                          "wrench_to_generalised", "solve_partitioned")]
+    saved = [(mod, name, getattr(mod, name)) for mod, name, _ in targets]
+
+    depth = dict.fromkeys(spent, 0)
+
+    def timed(fn, key):
+        def wrapper(*a, **k):
+            if depth[key]:                     # nested (dynamics_parts -> point_jacobian)
+                return fn(*a, **k)
+            depth[key] += 1
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                spent[key] += time.perf_counter() - t0
+                depth[key] -= 1
+        return wrapper
+
+    for (mod, name, key), (_, _, fn) in zip(targets, saved):
+        setattr(mod, name, timed(fn, key))
+    try:
+        t0 = time.perf_counter()
+        recorded_period_seconds(sc)
+        total = time.perf_counter() - t0
+    finally:
+        for mod, name, fn in saved:
+            setattr(mod, name, fn)
+    return {**spent, "rest (Python and NumPy)": total - sum(spent.values()), "total": total}
 
 if __name__ == "__main__":
     main()
