@@ -34,6 +34,7 @@ and the generalised forces exactly what the left one does: it is counted twice.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -50,19 +51,28 @@ def _cross(a, b):
                      a[0] * b[1] - a[1] * b[0]])
 
 
+def _cos_sin(a):
+    """cos and sin of a real angle with math (numpy costs ten times more on a scalar), or of a
+    complex one (the tests' complex-step derivatives) with numpy."""
+    if isinstance(a, complex):
+        return np.cos(a), np.sin(a)
+    a = float(a)
+    return math.cos(a), math.sin(a)
+
+
 def rot_x(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]], dtype=np.result_type(a, float))
+    c, s = _cos_sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def rot_y(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]], dtype=np.result_type(a, float))
+    c, s = _cos_sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def rot_z(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]], dtype=np.result_type(a, float))
+    c, s = _cos_sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 @dataclass(frozen=True)
