@@ -67,6 +67,21 @@ def segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4):
 
 
 @ti.func
+def mirrored_pair_velocity(px, py, pz, seg_a: ti.template(), seg_b: ti.template(), j, g, rc4):
+    """Velocity at p of segment j of the table (ends seg_a, seg_b) with circulation g plus
+    that of its image in y = 0 (module docstring), without the 1/(4 pi) factor."""
+    ax = seg_a[0, j]
+    ay = seg_a[1, j]
+    az = seg_a[2, j]
+    bx = seg_b[0, j]
+    by = seg_b[1, j]
+    bz = seg_b[2, j]
+    vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4)
+    wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, g, rc4)
+    return vx + wx, vy - wy, vz + wz
+
+
+@ti.func
 def segment_sum(px, py, pz, seg_a: ti.template(), seg_b: ti.template(), seg_g: ti.template(),
                 j0, j1, rc4, symmetric):
     """Sum (sx, sy, sz) over segments j0..j1-1 (and their images when symmetric != 0) of the
@@ -76,18 +91,10 @@ def segment_sum(px, py, pz, seg_a: ti.template(), seg_b: ti.template(), seg_g: t
     sz = 0.0
     if symmetric != 0:
         for j in range(j0, j1):
-            ax = seg_a[0, j]
-            ay = seg_a[1, j]
-            az = seg_a[2, j]
-            bx = seg_b[0, j]
-            by = seg_b[1, j]
-            bz = seg_b[2, j]
-            g = seg_g[j]
-            vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc4)
-            wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, g, rc4)
-            sx += vx + wx
-            sy += vy - wy
-            sz += vz + wz
+            vx, vy, vz = mirrored_pair_velocity(px, py, pz, seg_a, seg_b, j, seg_g[j], rc4)
+            sx += vx
+            sy += vy
+            sz += vz
     else:
         for j in range(j0, j1):
             vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, j], seg_a[1, j], seg_a[2, j],

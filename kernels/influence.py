@@ -22,7 +22,7 @@ and a trailing-edge ring with its nascent row is + sp(nc-1, j) + ch(nc-1, j+1) +
 """
 import taichi as ti
 
-from .biot_savart import FOUR_PI_INV, segment_velocity
+from .biot_savart import FOUR_PI_INV, mirrored_pair_velocity, segment_velocity
 
 
 @ti.func
@@ -46,15 +46,8 @@ def influence_loops(seg_a: ti.template(), seg_b: ti.template(), colloc: ti.templ
         # the inner loops vectorise over segments (the symmetry test stays outside them)
         if symmetric != 0:
             for s in range(n_block):
-                ax = seg_a[0, s]
-                ay = seg_a[1, s]
-                az = seg_a[2, s]
-                bx = seg_b[0, s]
-                by = seg_b[1, s]
-                bz = seg_b[2, s]
-                vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, 1.0, rc4)
-                wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, 1.0, rc4)
-                W[i, s] = FOUR_PI_INV * (nx * (vx + wx) + ny * (vy - wy) + nz * (vz + wz))
+                vx, vy, vz = mirrored_pair_velocity(px, py, pz, seg_a, seg_b, s, 1.0, rc4)
+                W[i, s] = FOUR_PI_INV * (nx * vx + ny * vy + nz * vz)
         else:
             for s in range(n_block):
                 vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
