@@ -133,7 +133,7 @@ def _short(v) -> str:
 
 # Sizes beyond these would not fit this machine's memory or time; they are scene errors.
 MAX_STEPS = 10_000_000
-MAX_PANELS = 4_000                 # the dense influence matrix is panels^2 doubles
+MAX_PANELS = 4_000                 # matrix and its segment scratch: ~3 panels^2 doubles
 MAX_WAKE_VERTICES = 2_000_000      # wake rows x (spanwise panels + 1)
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._-]*")
 
