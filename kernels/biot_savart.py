@@ -31,6 +31,8 @@ not a second segment load.
 """
 import taichi as ti
 
+from . import settings
+
 FOUR_PI_INV = 1.0 / (4.0 * 3.141592653589793)
 MAX_CHUNKS = 32          # segment chunks per point when there are few points
 FEW_POINTS = 1024        # below this many points the segments are chunked
@@ -106,48 +108,75 @@ def segment_sum(px, py, pz, seg_a: ti.template(), seg_b: ti.template(), seg_g: t
 
 
 @ti.func
-def velocity_loops(pts: ti.template(), p0, n_pts, seg_a: ti.template(), seg_b: ti.template(),
-                   seg_g: ti.template(), s0, s1, rc4, symmetric, out: ti.template(),
-                   partial: ti.template()):
-    """out[:, p0+i] = velocity at pts[:, p0+i], i < n_pts, of segments s0..s1-1 (and images):
-    the loops of velocity_at_points, to be called at a kernel's top level."""
-    n_seg = s1 - s0
+def chunk_count(n_pts, n_seg):
+    """How many chunks the segments of a sum at n_pts points are split into (see
+    velocity_at_points): 1 from FEW_POINTS points on, else up to MAX_CHUNKS of >= 256."""
     n_chunk = 1
     if n_pts < FEW_POINTS:
         n_chunk = ti.max(1, ti.min(FEW_POINTS // ti.max(n_pts, 1), n_seg // 256, MAX_CHUNKS))
-    per = (n_seg + n_chunk - 1) // n_chunk
-    for t in range(n_pts * n_chunk):
-        i = t % n_pts
-        c = t // n_pts
-        j0 = s0 + c * per
-        j1 = ti.min(j0 + per, s1)
-        sx, sy, sz = segment_sum(pts[0, p0 + i], pts[1, p0 + i], pts[2, p0 + i], seg_a, seg_b,
-                                 seg_g, j0, j1, rc4, symmetric)
-        if n_chunk == 1:
-            out[0, p0 + i] = sx * FOUR_PI_INV
-            out[1, p0 + i] = sy * FOUR_PI_INV
-            out[2, p0 + i] = sz * FOUR_PI_INV
-        else:
-            partial[c, 0, i] = sx
-            partial[c, 1, i] = sy
-            partial[c, 2, i] = sz
+    return n_chunk
+
+
+@ti.func
+def velocity_task(t, pts: ti.template(), n_pts, seg_a: ti.template(), seg_b: ti.template(),
+                  seg_g: ti.template(), s0, s1, n_chunk, rc4, symmetric, out: ti.template(),
+                  partial: ti.template()):
+    """Task t < n_pts * n_chunk of the sum over segments s0..s1-1 (and images): point
+    i = t % n_pts, chunk c = t // n_pts. One chunk writes out[:, i] (m/s); several write their
+    sums to partial[c, :, i] for reduce_chunks."""
+    per = (s1 - s0 + n_chunk - 1) // n_chunk
+    i = t % n_pts
+    c = t // n_pts
+    j0 = s0 + c * per
+    j1 = ti.min(j0 + per, s1)
+    sx, sy, sz = segment_sum(pts[0, i], pts[1, i], pts[2, i], seg_a, seg_b, seg_g, j0, j1, rc4,
+                             symmetric)
+    if n_chunk == 1:
+        out[0, i] = sx * FOUR_PI_INV
+        out[1, i] = sy * FOUR_PI_INV
+        out[2, i] = sz * FOUR_PI_INV
+    else:
+        partial[c, 0, i] = sx
+        partial[c, 1, i] = sy
+        partial[c, 2, i] = sz
+
+
+@ti.func
+def reduce_chunks(n_pts, n_chunk, partial: ti.template(), out: ti.template()):
+    """out[:, i] = the chunk sums of point i, added in chunk order (bit-for-bit repeatable),
+    times 1/(4 pi); nothing with one chunk. A loop to be called at a kernel's top level."""
     if n_chunk > 1:
-        ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+        ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
         for i in range(n_pts):
             for k in ti.static(range(3)):
                 acc = 0.0
                 for c in range(n_chunk):
                     acc += partial[c, k, i]
-                out[k, p0 + i] = acc * FOUR_PI_INV
+                out[k, i] = acc * FOUR_PI_INV
 
 
 @ti.func
-def add_velocity_serial(pts: ti.template(), p0, p1, seg_a: ti.template(), seg_b: ti.template(),
-                        seg_g: ti.template(), s0, s1, rc4, symmetric, out: ti.template()):
-    """out[:, i] += velocity at pts[:, i], p0 <= i < p1, of segments s0..s1-1 (and images), in
-    one thread: for a light sum (a wing on its own midpoints), where a parallel dispatch would
-    cost more than the work. To be called at a kernel's top level."""
-    ti.loop_config(serialize=True)
+def velocity_loops(pts: ti.template(), n_pts, seg_a: ti.template(), seg_b: ti.template(),
+                   seg_g: ti.template(), s0, s1, rc4, symmetric, out: ti.template(),
+                   partial: ti.template()):
+    """out[:, i] = velocity at pts[:, i], i < n_pts, of segments s0..s1-1 (and images): the
+    loops of velocity_at_points, to be called at a kernel's top level."""
+    n_chunk = chunk_count(n_pts, s1 - s0)
+    for t in range(n_pts * n_chunk):
+        velocity_task(t, pts, n_pts, seg_a, seg_b, seg_g, s0, s1, n_chunk, rc4, symmetric, out,
+                      partial)
+    reduce_chunks(n_pts, n_chunk, partial, out)
+
+
+@ti.func
+def add_velocity_loop(pts: ti.template(), p0, p1, seg_a: ti.template(), seg_b: ti.template(),
+                      seg_g: ti.template(), s0, s1, rc4, symmetric, out: ti.template(),
+                      parallel: ti.template()):
+    """out[:, i] += velocity at pts[:, i], p0 <= i < p1, of segments s0..s1-1 (and images),
+    one task a point: in one thread unless ``parallel`` (a compile-time bool) or a GPU
+    (kernels/settings.py), for a light sum such as a small wing on its own midpoints, where
+    a parallel dispatch would cost more than the work. To be called at a kernel's top level."""
+    ti.loop_config(serialize=ti.static(settings.SERIAL_LIGHT and not parallel))
     for i in range(p0, p1):
         sx, sy, sz = segment_sum(pts[0, i], pts[1, i], pts[2, i], seg_a, seg_b, seg_g, s0, s1,
                                  rc4, symmetric)
@@ -184,4 +213,4 @@ def velocity_at_points(
     sum, a few hundred items, on one worker whatever the chunking: CPU time / wall time 1.0
     at 124 points; the second core joins from about a thousand items on.)
     """
-    velocity_loops(pts, 0, n_pts, seg_a, seg_b, seg_g, 0, n_seg, rc4, symmetric, out, partial)
+    velocity_loops(pts, n_pts, seg_a, seg_b, seg_g, 0, n_seg, rc4, symmetric, out, partial)

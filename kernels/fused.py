@@ -5,14 +5,20 @@ per NumPy array, 4 us per Taichi ndarray, 1.5 us per scalar), as much as the ker
 work for a butterfly-sized lattice, so one evaluation of the vortex-lattice state is two
 launches, one on each side of the (LAPACK) solve, built from the loops of the single-purpose
 modules (the top-level loops of a kernel run one after the other). Every parallel top-level
-loop also costs a thread-pool dispatch (about 60 us here, against 4 us serialised), so only
-the wake's Biot-Savart sums run in parallel: one dispatch an evaluation.
+loop also costs a thread-pool dispatch (about 60 us here, against 4 us serialised), so one
+parallel loop an evaluation carries the heavy work before the solve: the wake's Biot-Savart
+sums at the collocation points and midpoints, and the rows of the influence scratch. After
+the solve, the wing's velocity at its own midpoints runs in one thread for a small wing and
+in parallel for a large one (the caller's choice).
 """
 import taichi as ti
 
-from .biot_savart import add_velocity_serial, velocity_loops
+from . import settings
+
+from .biot_savart import (add_velocity_loop, chunk_count, reduce_chunks, velocity_loops,
+                          velocity_task)
 from .geometry import geometry_loops, midpoint_loops, shed_line_loop
-from .influence import influence_loops
+from .influence import assemble_loop, influence_row
 from .lattice import segment_loops, wing_strength_loops
 from .loads import load_loop
 
@@ -52,10 +58,19 @@ def before_solve(
     segment_loops(ring, gamma_prev, shed_line, wake_lines, wake_gamma, nc + 1, nc + 1 + n_rows,
                   n_block, seg_a, seg_b, seg_g)
     n_wake = (n_rows + 1) * ns + n_rows * (ns + 1)
-    velocity_loops(pts, 0, pts.shape[1], seg_a, seg_b, seg_g, n_block, n_block + n_wake, rc4,
-                   symmetric, u, partial)
-    influence_loops(seg_a, seg_b, pts, normal, nc, ns, rc4, symmetric, W, A)
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    n_all = pts.shape[1]
+    n_chunk = chunk_count(n_all, n_wake)
+    n_vel = n_all * n_chunk
+    # the one parallel loop: the wake's velocity sums at every point, then the rows of W
+    for t in range(n_vel + npan):
+        if t < n_vel:
+            velocity_task(t, pts, n_all, seg_a, seg_b, seg_g, n_block, n_block + n_wake,
+                          n_chunk, rc4, symmetric, u, partial)
+        else:
+            influence_row(t - n_vel, seg_a, seg_b, pts, normal, n_block, rc4, symmetric, W)
+    reduce_chunks(n_all, n_chunk, partial, u)
+    assemble_loop(nc, ns, W, A)
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for i in range(npan):
         acc = 0.0
         for k in ti.static(range(3)):
@@ -68,18 +83,19 @@ def after_solve(
     X: F64_3, ring: F64_3, gamma: F64_1, gamma_prev: F64_1, v_inf: F64_1, rc4: ti.f64,
     symmetric: ti.i32, rho: ti.f64, dt: ti.f64, pts: F64_2, pts_d: F64_2, normal: F64_2,
     area: F64_1, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, u: F64_2, force: F64_2,
-    moment: F64_2,
+    moment: F64_2, parallel: ti.template(),
 ):
     """The loads of the solved circulation gamma (npan,): the wing block's strengths, its
     velocity added at the midpoints (u then holds the whole lattice's velocity there), and the
-    per-panel force and moment about the origin (3, npan) (kernels/loads.py)."""
+    per-panel force and moment about the origin (3, npan) (kernels/loads.py). parallel: run
+    the midpoint sum as a parallel loop (for a large wing) rather than in one thread."""
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     npan = nc * ns
     n_block = (nc + 2) * ns + (nc + 1) * (ns + 1)
     wing_strength_loops(gamma, nc, ns, seg_g)
-    add_velocity_serial(pts, npan, pts.shape[1], seg_a, seg_b, seg_g, 0, n_block, rc4,
-                        symmetric, u)
+    add_velocity_loop(pts, npan, pts.shape[1], seg_a, seg_b, seg_g, 0, n_block, rc4, symmetric,
+                      u, parallel)
     load_loop(X, ring, pts, pts_d, u, npan, v_inf, gamma, gamma_prev, normal, area, rho, dt,
               force, moment)
 
@@ -96,4 +112,4 @@ def lattice_velocity(
     ns = ring.shape[2] - 1
     nr = r1 - r0
     n_seg = (nr + 1) * ns + nr * (ns + 1)
-    velocity_loops(pts, 0, n_pts, seg_a, seg_b, seg_g, 0, n_seg, rc4, symmetric, out, partial)
+    velocity_loops(pts, n_pts, seg_a, seg_b, seg_g, 0, n_seg, rc4, symmetric, out, partial)

@@ -23,15 +23,17 @@ Biot-Savart sum serves both).
 """
 import taichi as ti
 
+from . import settings
+
 
 @ti.func
 def geometry_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(), ring: ti.template(),
                    ring_d: ti.template(), colloc: ti.template(), colloc_d: ti.template(),
                    normal: ti.template(), area: ti.template()):
-    """The loops of panel_geometry, to be called at a kernel's top level (they stay parallel)."""
+    """The loops of panel_geometry, to be called at a kernel's top level."""
     nc = X.shape[1] - 1
     ns = X.shape[2] - 1
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for i, j in ti.ndrange(nc + 1, ns + 1):
         i0 = ti.min(i, nc - 1)
         # quarter point of panel row i0; row nc is the trailing edge itself
@@ -39,7 +41,7 @@ def geometry_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(), r
         for k in ti.static(range(3)):
             ring[k, i, j] = X[k, i0, j] + w * (X[k, i0 + 1, j] - X[k, i0, j])
             ring_d[k, i, j] = Xd[k, i0, j] + w * (Xd[k, i0 + 1, j] - Xd[k, i0, j])
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for i, j in ti.ndrange(nc, ns):
         p = i * ns + j
         s = s_frac[j]
@@ -69,13 +71,13 @@ def midpoint_loops(ring: ti.template(), ring_d: ti.template(), q0, mid: ti.templ
     kernel's top level."""
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for L, j in ti.ndrange(nc, ns):
         q = q0 + L * ns + j
         for k in ti.static(range(3)):
             mid[k, q] = 0.5 * (ring[k, L, j] + ring[k, L, j + 1])
             mid_d[k, q] = 0.5 * (ring_d[k, L, j] + ring_d[k, L, j + 1])
-    ti.loop_config(serialize=True)
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)
     for r, j in ti.ndrange(nc, ns + 1):
         q = q0 + nc * ns + r * (ns + 1) + j
         for k in ti.static(range(3)):
@@ -89,7 +91,7 @@ def shed_line_loop(ring: ti.template(), ring_d: ti.template(), v_inf: ti.templat
     """The end of the nascent wake row, shed_line = TE + travel (v_inf - v_TE) (3, ns+1): the
     trailing edge moved by the air's velocity relative to it over the time ``travel`` (s)."""
     nc = ring.shape[1] - 1
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for j in range(ring.shape[2]):
         for k in ti.static(range(3)):
             shed_line[k, j] = ring[k, nc, j] + travel * (v_inf[k] - ring_d[k, nc, j])

@@ -10,7 +10,8 @@ leading one and the pair acts as one loop that runs out to the shed line (Katz &
 The rings share their segments, so the matrix is assembled from the normal velocities
 W[i, s] of the wing block's segments s (kernels/lattice.py: ring rows [0, nc+1), the wing
 and its nascent row) with unit strength: each segment is evaluated once instead of once per
-ring it bounds (about a third of the Biot-Savart evaluations). With the block's numbering,
+ring it bounds (115 evaluations a point instead of 180 for 4 x 10 panels, towards half as
+many on fine meshes). With the block's numbering,
 spanwise segment (L, j) = L*ns + j from V(L, j) to V(L, j+1) and chordwise segment (r, j) =
 (nc+2)*ns + r*(ns+1) + j from V(r, j) to V(r+1, j), ring (r, j), traversed leading edge,
 right side, aft edge, left side, is
@@ -22,39 +23,42 @@ and a trailing-edge ring with its nascent row is + sp(nc-1, j) + ch(nc-1, j+1) +
 """
 import taichi as ti
 
+from . import settings
+
 from .biot_savart import FOUR_PI_INV, mirrored_pair_velocity, segment_velocity
 
 
 @ti.func
-def influence_loops(seg_a: ti.template(), seg_b: ti.template(), colloc: ti.template(),
-                    normal: ti.template(), nc, ns, rc4, symmetric, W: ti.template(),
-                    A: ti.template()):
-    """Fill W (npan, >= n_block) and A (npan, npan). seg_a, seg_b: (3, ...) the wing block's
-    segment ends from slot 0; colloc, normal: (3, >= npan), panel p = r*ns + j. Loops to be
-    called at a kernel's top level (kernels/fused.py); both are light next to the wake's
-    velocity sums, so they run in one thread."""
+def influence_row(i, seg_a: ti.template(), seg_b: ti.template(), colloc: ti.template(),
+                  normal: ti.template(), n_block, rc4, symmetric, W: ti.template()):
+    """Row i of W (npan, >= n_block): the normal velocity at collocation point i of each
+    wing-block segment (seg_a, seg_b (3, ...) from slot 0) with unit strength, 1/m. colloc,
+    normal: (3, >= npan). The body of a parallel task (kernels/fused.py)."""
+    px = colloc[0, i]
+    py = colloc[1, i]
+    pz = colloc[2, i]
+    nx = normal[0, i]
+    ny = normal[1, i]
+    nz = normal[2, i]
+    # the inner loops vectorise over segments (the symmetry test stays outside them)
+    if symmetric != 0:
+        for s in range(n_block):
+            vx, vy, vz = mirrored_pair_velocity(px, py, pz, seg_a, seg_b, s, 1.0, rc4)
+            W[i, s] = FOUR_PI_INV * (nx * vx + ny * vy + nz * vz)
+    else:
+        for s in range(n_block):
+            vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
+                                          seg_b[0, s], seg_b[1, s], seg_b[2, s], 1.0, rc4)
+            W[i, s] = FOUR_PI_INV * (nx * vx + ny * vy + nz * vz)
+
+
+@ti.func
+def assemble_loop(nc, ns, W: ti.template(), A: ti.template()):
+    """A (npan, npan) from W (module docstring). A loop to be called at a kernel's top
+    level."""
     npan = nc * ns
-    n_block = (nc + 2) * ns + (nc + 1) * (ns + 1)
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
-    for i in range(npan):
-        px = colloc[0, i]
-        py = colloc[1, i]
-        pz = colloc[2, i]
-        nx = normal[0, i]
-        ny = normal[1, i]
-        nz = normal[2, i]
-        # the inner loops vectorise over segments (the symmetry test stays outside them)
-        if symmetric != 0:
-            for s in range(n_block):
-                vx, vy, vz = mirrored_pair_velocity(px, py, pz, seg_a, seg_b, s, 1.0, rc4)
-                W[i, s] = FOUR_PI_INV * (nx * vx + ny * vy + nz * vz)
-        else:
-            for s in range(n_block):
-                vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
-                                              seg_b[0, s], seg_b[1, s], seg_b[2, s], 1.0, rc4)
-                W[i, s] = FOUR_PI_INV * (nx * vx + ny * vy + nz * vz)
     ch0 = (nc + 2) * ns
-    ti.loop_config(serialize=True)
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for i, p in ti.ndrange(npan, npan):
         r = p // ns
         j = p % ns

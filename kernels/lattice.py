@@ -15,10 +15,13 @@ the difference of its two rings' strengths (Katz & Plotkin 2001, sec. 12.3):
 - spanwise segment on line L, strip j, from V(L, j) to V(L, j+1): G(L, j) - G(L-1, j);
 - chordwise segment on strip edge j, row r, from V(r, j) to V(r+1, j): G(r, j-1) - G(r, j);
 
-with G = 0 outside the sub-lattice. Segments [0, (r1-r0+1)*ns) are spanwise, in line-major
-order, and the (r1-r0)*(ns+1) chordwise ones follow.
+with G = 0 outside the sub-lattice. From the first slot written (q0 of segment_loops), the
+(r1-r0+1)*ns spanwise segments come first, in line-major order, and the (r1-r0)*(ns+1)
+chordwise ones follow.
 """
 import taichi as ti
+
+from . import settings
 
 
 @ti.func
@@ -64,7 +67,7 @@ def segment_loops(ring: ti.template(), gamma: ti.template(), shed_line: ti.templ
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     nr = r1 - r0
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for m, j in ti.ndrange(nr + 1, ns):
         L = r0 + m
         q = q0 + m * ns + j
@@ -75,7 +78,7 @@ def segment_loops(ring: ti.template(), gamma: ti.template(), shed_line: ti.templ
             seg_b[k, q] = b[k]
         seg_g[q] = (_row_gamma(L, j, r0, r1, nc, ns, gamma, wake_gamma)
                     - _row_gamma(L - 1, j, r0, r1, nc, ns, gamma, wake_gamma))
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for m, j in ti.ndrange(nr, ns + 1):
         r = r0 + m
         q = q0 + (nr + 1) * ns + m * (ns + 1) + j
@@ -93,10 +96,10 @@ def wing_strength_loops(gamma: ti.template(), nc, ns, seg_g: ti.template()):
     """Strengths of the wing block, ring rows [0, nc+1) from slot 0 (the wing and its nascent
     row, as segment_loops writes them with r0 = 0, r1 = nc+1), for new circulations gamma
     with the positions left as they are. To be called at a kernel's top level."""
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for L, j in ti.ndrange(nc + 2, ns):
         seg_g[L * ns + j] = _wing_gamma(L, j, nc, ns, gamma) - _wing_gamma(L - 1, j, nc, ns, gamma)
-    ti.loop_config(serialize=True)
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)
     for r, j in ti.ndrange(nc + 1, ns + 1):
         seg_g[(nc + 2) * ns + r * (ns + 1) + j] = (_wing_gamma(r, j - 1, nc, ns, gamma)
                                                     - _wing_gamma(r, j, nc, ns, gamma))

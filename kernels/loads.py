@@ -24,6 +24,8 @@ The midpoints and their numbering are those of kernels/geometry.py (midpoint_loo
 """
 import taichi as ti
 
+from . import settings
+
 
 @ti.func
 def _kj(rho_g, vinf: ti.template(), u_ind: ti.template(), mid: ti.template(),
@@ -50,7 +52,7 @@ def load_loop(X: ti.template(), ring: ti.template(), mid: ti.template(), mid_d: 
     """
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
-    ti.loop_config(serialize=True)  # light: a parallel dispatch costs more
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for p in range(nc * ns):
         i = p // ns
         j = p % ns

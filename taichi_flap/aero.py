@@ -48,6 +48,10 @@ from .errors import NumericalError
 from .kernels import biot_savart, fused, lattice
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
+# Biot-Savart evaluations above which the wing's sum at its own midpoints (after the solve)
+# runs as a parallel loop: at one core's 3.4e8 evaluations/s, 2e5 take about 0.6 ms, ten
+# times a parallel dispatch on the CPU (kernels/fused.py); a butterfly wing asks 2e4
+PARALLEL_SELF_SUM = 200_000
 
 
 def _taichi(shape_or_values):
@@ -139,6 +143,8 @@ class VortexLattice:
         self.normal = _taichi((3, npan))
         self.area = _taichi((npan,))
         self.W = _taichi((npan, self.n_block))
+        self.parallel_self_sum = (runtime.backend() != "cpu" or
+                                  nmid * self.n_block * (1 + self.sym) > PARALLEL_SELF_SUM)
         self.seg_a = _taichi((3, nseg))
         self.seg_b = _taichi((3, nseg))
         self.seg_g = _taichi((nseg,))
@@ -213,7 +219,8 @@ class VortexLattice:
         mp = np.empty((3, npan))
         fused.after_solve(X, ring, gamma, self.gamma_prev, self.v_inf_k, self.rc4, self.sym,
                           self.cfg.rho, self.cfg.dt, self.pts, self.pts_d, self.normal, self.area,
-                          self.seg_a, self.seg_b, self.seg_g, self.u, fp, mp)
+                          self.seg_a, self.seg_b, self.seg_g, self.u, fp, mp,
+                          self.parallel_self_sum)
         force = fp.sum(axis=1)
         moment = mp.sum(axis=1)
         if self.sym:

@@ -41,6 +41,9 @@ def ensure(arch: str = "cpu", quiet: bool = False) -> str:
                 continue
             if ti.lang.impl.current_cfg().arch == backend:
                 _ARCH = name
+                # one GPU thread would crawl through the loops serialised for the CPU
+                from .kernels import settings
+                settings.SERIAL_LIGHT = False
                 return _ARCH
         if not quiet:
             print("taichi_flap: no GPU backend (CUDA or Vulkan) available; running on the CPU",

@@ -1,6 +1,6 @@
 """Seconds per flapping period of the butterfly at the paper's resolution, and where they go.
 
-Both shipped scenes at their own settings: 1000 steps a period, 10 x 4 panels per wing, a
+Both shipped scenes at their own settings: 1000 steps a period, 10 x 4 panels a wing, a
 wake row shed every T/20 and kept for two periods. Each runs its two warm-up periods (the
 wake then has its full length) and one recorded period, which is timed on its own:
 
@@ -64,7 +64,7 @@ def main():
     for name in ("tethered", "free_flight"):      # compile the kernels
         flight.run(load(name, 20, warmup=0))
     sc = load("tethered", spp)
-    print(f"butterfly, {spp} steps a period, {sc.nc} x {sc.ns} panels per wing, "
+    print(f"butterfly, {spp} steps a period, {sc.ns} spanwise x {sc.nc} chordwise panels a wing, "
           f"{sc.shed_per_period} sheddings a period, wake {sc.wake_periods} periods; "
           f"seconds per recorded period, {args.repeat} runs each (target <= 2):")
     res = {}
