@@ -19,7 +19,7 @@ from .biot_savart import (add_velocity_loop, chunk_count, reduce_chunks, velocit
                           velocity_task)
 from .geometry import geometry_loops, midpoint_loops, shed_line_loop
 from .influence import assemble_loop, influence_row
-from .lattice import segment_loops, wing_strength_loops
+from .lattice import rows_segment_count, segment_loops, wing_strength_loops
 from .loads import load_loop
 
 F64_1 = ti.types.ndarray(dtype=ti.f64, ndim=1)
@@ -49,7 +49,7 @@ def before_solve(
     nc = X.shape[1] - 1
     ns = X.shape[2] - 1
     npan = nc * ns
-    n_block = (nc + 2) * ns + (nc + 1) * (ns + 1)
+    n_block = rows_segment_count(nc + 1, ns)
     geometry_loops(X, Xd, s_frac, ring, ring_d, pts, pts_d, normal, area)
     midpoint_loops(ring, ring_d, npan, pts, pts_d)
     shed_line_loop(ring, ring_d, v_inf, travel, shed_line)
@@ -57,7 +57,7 @@ def before_solve(
                   seg_b, seg_g)
     segment_loops(ring, gamma_prev, shed_line, wake_lines, wake_gamma, nc + 1, nc + 1 + n_rows,
                   n_block, seg_a, seg_b, seg_g)
-    n_wake = (n_rows + 1) * ns + n_rows * (ns + 1)
+    n_wake = rows_segment_count(n_rows, ns)
     n_all = pts.shape[1]
     n_chunk = chunk_count(n_all, n_wake)
     n_vel = n_all * n_chunk
@@ -92,7 +92,7 @@ def after_solve(
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
     npan = nc * ns
-    n_block = (nc + 2) * ns + (nc + 1) * (ns + 1)
+    n_block = rows_segment_count(nc + 1, ns)
     wing_strength_loops(gamma, nc, ns, seg_g)
     add_velocity_loop(pts, npan, pts.shape[1], seg_a, seg_b, seg_g, 0, n_block, rc4, symmetric,
                       u, parallel)
@@ -109,7 +109,5 @@ def lattice_velocity(
     """The segments of ring rows [r0, r1) (lattice.build_segments), then the velocity they and
     their images induce at pts[:, :n_pts] (biot_savart.velocity_at_points) into out."""
     segment_loops(ring, gamma, shed_line, wake_lines, wake_gamma, r0, r1, 0, seg_a, seg_b, seg_g)
-    ns = ring.shape[2] - 1
-    nr = r1 - r0
-    n_seg = (nr + 1) * ns + nr * (ns + 1)
+    n_seg = rows_segment_count(r1 - r0, ring.shape[2] - 1)
     velocity_loops(pts, n_pts, seg_a, seg_b, seg_g, 0, n_seg, rc4, symmetric, out, partial)

@@ -25,6 +25,13 @@ from . import settings
 
 
 @ti.func
+def rows_segment_count(n_rows, ns):
+    """Segments of a sub-lattice of n_rows ring rows and ns strips (segment_count, in Taichi
+    scope); the wing block is rows_segment_count(nc + 1, ns)."""
+    return (n_rows + 1) * ns + n_rows * (ns + 1)
+
+
+@ti.func
 def _wing_gamma(r, j, nc, ns, gamma: ti.template()):
     """Strength of ring row r in strip j within the wing block, rows 0..nc (the wing, then the
     nascent row r = nc); zero outside it."""
