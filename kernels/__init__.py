@@ -6,3 +6,9 @@ or Taichi-owned ndarrays alike (the solver keeps its scratch in the latter), lai
 component-major: a set of n points is a (3, n) float64 array, so that each component is
 contiguous and the inner loops vectorise.
 """
+import taichi as ti
+
+# the ndarray argument types of the kernels: float64, by number of dimensions
+F64_1 = ti.types.ndarray(dtype=ti.f64, ndim=1)
+F64_2 = ti.types.ndarray(dtype=ti.f64, ndim=2)
+F64_3 = ti.types.ndarray(dtype=ti.f64, ndim=3)

@@ -31,7 +31,7 @@ not a second segment load.
 """
 import taichi as ti
 
-from . import settings
+from . import F64_1, F64_2, F64_3, settings
 
 FOUR_PI_INV = 1.0 / (4.0 * 3.141592653589793)
 MAX_CHUNKS = 32          # segment chunks per point when there are few points
@@ -187,16 +187,16 @@ def add_velocity_loop(pts: ti.template(), p0, p1, seg_a: ti.template(), seg_b: t
 
 @ti.kernel
 def velocity_at_points(
-    pts: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    pts: F64_2,
     n_pts: ti.i32,
-    seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    seg_a: F64_2,
+    seg_b: F64_2,
+    seg_g: F64_1,
     n_seg: ti.i32,
     rc4: ti.f64,
     symmetric: ti.i32,
-    out: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    partial: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    out: F64_2,
+    partial: F64_3,
 ):
     """out[:, i] = velocity at pts[:, i] induced by segments 0..n_seg-1 (and their images).
 

@@ -13,7 +13,7 @@ in parallel for a large one (the caller's choice).
 """
 import taichi as ti
 
-from . import settings
+from . import F64_1, F64_2, F64_3, settings
 
 from .biot_savart import (add_velocity_loop, chunk_count, reduce_chunks, velocity_loops,
                           velocity_task)
@@ -22,9 +22,6 @@ from .influence import assemble_loop, influence_row
 from .lattice import rows_segment_count, segment_loops, wing_strength_loops
 from .loads import load_loop
 
-F64_1 = ti.types.ndarray(dtype=ti.f64, ndim=1)
-F64_2 = ti.types.ndarray(dtype=ti.f64, ndim=2)
-F64_3 = ti.types.ndarray(dtype=ti.f64, ndim=3)
 
 
 @ti.kernel

@@ -23,7 +23,7 @@ Biot-Savart sum serves both).
 """
 import taichi as ti
 
-from . import settings
+from . import F64_1, F64_2, F64_3, settings
 
 
 @ti.func
@@ -99,15 +99,15 @@ def shed_line_loop(ring: ti.template(), ring_d: ti.template(), v_inf: ti.templat
 
 @ti.kernel
 def panel_geometry(
-    X: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    Xd: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    s_frac: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    ring_d: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    colloc: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    colloc_d: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    normal: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    area: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    X: F64_3,
+    Xd: F64_3,
+    s_frac: F64_1,
+    ring: F64_3,
+    ring_d: F64_3,
+    colloc: F64_2,
+    colloc_d: F64_2,
+    normal: F64_2,
+    area: F64_1,
 ):
     """Fill ring vertices/velocities (3, nc+1, ns+1) and per-panel collocation point and its
     velocity, unit normal (3, nc*ns, panel p = i*ns + j) and area (nc*ns,) from X, Xd."""

@@ -21,7 +21,7 @@ chordwise ones follow.
 """
 import taichi as ti
 
-from . import settings
+from . import F64_1, F64_2, F64_3, settings
 
 
 @ti.func
@@ -114,16 +114,16 @@ def wing_strength_loops(gamma: ti.template(), nc, ns, seg_g: ti.template()):
 
 @ti.kernel
 def build_segments(
-    ring: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    gamma: ti.types.ndarray(dtype=ti.f64, ndim=1),
-    shed_line: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    wake_lines: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    wake_gamma: ti.types.ndarray(dtype=ti.f64, ndim=2),
+    ring: F64_3,
+    gamma: F64_1,
+    shed_line: F64_2,
+    wake_lines: F64_3,
+    wake_gamma: F64_2,
     r0: ti.i32,
     r1: ti.i32,
-    seg_a: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_b: ti.types.ndarray(dtype=ti.f64, ndim=2),
-    seg_g: ti.types.ndarray(dtype=ti.f64, ndim=1),
+    seg_a: F64_2,
+    seg_b: F64_2,
+    seg_g: F64_1,
 ):
     """Write the segments of ring rows [r0, r1) into seg_a, seg_b (3, >=n) and seg_g (>=n,),
     n = (r1-r0+1)*ns + (r1-r0)*(ns+1). ring: (3, nc+1, ns+1); gamma: (nc*ns,);

@@ -168,13 +168,6 @@ class VortexLattice:
                              f"got {X.shape}")
         return X
 
-    def _segments(self, ring, gamma, shed_line, r0: int) -> int:
-        """Fill the segment arrays with ring rows [r0, nc+1+n_rows); return their count."""
-        r1 = self.nc + 1 + self.n_rows
-        lattice.build_segments(ring, gamma, shed_line, self.wake_lines, self.wake_gamma, r0, r1,
-                               self.seg_a, self.seg_b, self.seg_g)
-        return lattice.segment_count(r1 - r0, self.ns)
-
     def _lattice_velocity(self, ring, gamma, shed_line, r0: int, pts, n_pts: int, out) -> None:
         """Velocity at pts[:, :n_pts] of ring rows [r0, nc+1+n_rows) and their images, one
         launch (segments built into the segment arrays on the way)."""
@@ -293,7 +286,9 @@ class VortexLattice:
         Kelvin's theorem for a start from rest: bound + free = 0."""
         result = result or self.last
         nc, ns = self.nc, self.ns
-        self._segments(result.ring, result.gamma, result.shed_line, 0)
+        lattice.build_segments(result.ring, result.gamma, result.shed_line, self.wake_lines,
+                               self.wake_gamma, 0, nc + 1 + self.n_rows, self.seg_a, self.seg_b,
+                               self.seg_g)
         sp = self.seg_g.to_numpy()[: (nc + 1 + self.n_rows + 1) * ns].reshape(-1, ns)
         return sp[:nc].sum(axis=0), sp[nc:].sum(axis=0)
 
