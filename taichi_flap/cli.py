@@ -122,9 +122,17 @@ def main(argv=None) -> int:
                    help="output folder (default runs/<scene name>-converge/)")
     c.add_argument("--quiet", action="store_true",
                    help="no progress lines (warnings are still written)")
+    k = sub.add_parser("compare", help="overlay butterfly runs like Fig. 15",
+                       description="Overlay two or more butterfly runs' output folders the "
+                       "way Fig. 15 compares the rigid and the torsion wing: thorax x-z path, "
+                       "pitch, pitch acceleration and the feathering angle beside theta_d.")
+    k.add_argument("runs", nargs="+", metavar="RUN_DIR", help="output folders of runs")
+    k.add_argument("-o", "--out", required=True, metavar="FIG.png", help="the figure to write")
     args = p.parse_args(argv)
     if args.cmd == "converge":
         return _converge(args)
+    if args.cmd == "compare":
+        return _compare(args)
 
     from . import scene as scene_mod
     from .errors import SceneError
@@ -159,6 +167,38 @@ def main(argv=None) -> int:
         else:
             what = f"{s.get('seconds_per_period', 0):.2f} s per period"
         print(f"{sc.name}: {s['steps']} steps in {s['wall_time_s']:.1f} s; {what}; wrote {outdir}/")
+    return 0
+
+
+def _compare(args) -> int:
+    from . import output, plots
+
+    if len(args.runs) < 2:
+        print("error: compare: expected at least two run folders", file=sys.stderr)
+        return 2
+    runs = []
+    for folder in args.runs:
+        try:
+            summary, cols, table = output.read_run(folder)
+        except (OSError, ValueError) as exc:
+            print(f"error: {folder}: not a run's output folder ({str(exc)[:160]})",
+                  file=sys.stderr)
+            return 2
+        need = {"t", "x", "z", "th_t", "th_t_d", "th"}
+        if summary.get("model") != "butterfly" or not need <= set(cols) or len(table) < 2:
+            print(f"error: {folder}: expected a butterfly run of two steps or more (its "
+                  f"timeseries has {', '.join(sorted(need))})", file=sys.stderr)
+            return 2
+        label = summary.get("name", folder)
+        if "torsion" in summary:
+            label += " (torsion)"
+        runs.append((label, cols, table))
+    try:
+        plots.write_comparison(Path(args.out), runs)
+    except OSError as exc:
+        print(f"error: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.out}")
     return 0
 
 

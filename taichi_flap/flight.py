@@ -17,6 +17,7 @@ fixed tare: it varies by about 3 % of the mean M as the wings and abdomen move. 
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -58,6 +59,7 @@ class ButterflyScene:
     arch: str
     raw: dict
     vortex: object                 # scene.VortexModel: cores, roll-up, load model
+    torsion: object = None         # torsion.Torsion: a passive feathering joint, or rigid
 
     @property
     def dt(self) -> float:
@@ -69,9 +71,14 @@ class ButterflyScene:
         return (self.warmup_periods + self.periods) * self.steps_per_period + 1
 
 
+# th_des: theta_d, rad; tau_th: one wing's feathering joint torque, N m; P_joints: the
+# power of the prescribed joints' torques, both wings (the feathering's too unless it is a
+# torsion joint), W; P_air: the air's power on the butterfly, W; E: kinetic plus potential
+# energy, J. Torsion: eq. (8)'s parts of tau_th (one wing, N m) and their powers (both, W).
 COLUMNS_COMMON = ("step", "t", "x", "z", "th_t", "xd", "zd", "th_t_d",
-                  "th_a", "beta", "eta", "th")
+                  "th_a", "beta", "eta", "th", "th_des", "tau_th", "P_joints", "P_air", "E")
 COLUMNS_TETHERED = ("L", "D", "M", "L_aero", "D_aero", "M_aero")
+COLUMNS_TORSION = ("tau_ff", "tau_spring", "tau_damper", "P_ff", "P_spring", "P_damper")
 
 
 @dataclass
@@ -91,10 +98,17 @@ def wing_mesh(sc: ButterflyScene):
 
 
 class Coupled:
-    """Multibody + vortex lattice for one scene: accelerations at a trial state, commits."""
+    """Multibody + vortex lattice for one scene: accelerations at a trial state, commits.
+
+    The state (q, qd) handed in and out is the multibody's (7,) coordinates, except that with
+    a passive torsion wing its theta slot holds the twist e = theta - theta_d (and e_d): the
+    desired motion is analytic, only the departure from it is integrated, so a wing that
+    follows theta_d keeps e = 0 to rounding. In vacuum (density 0) there is no lattice.
+    """
 
     def __init__(self, sc: ButterflyScene):
         self.sc = sc
+        self.tors = sc.torsion
         self.X_W, frac = wing_mesh(sc)
         steps_shed = sc.steps_per_period // sc.shed_per_period
         cfg = aero.AeroConfig(
@@ -103,22 +117,29 @@ class Coupled:
             wake_rows=max(1, int(round(sc.wake_periods * sc.shed_per_period))),
             span_fraction=tuple(frac), shed_offset=sc.shed_offset,
             **sc.vortex.aero_options())
-        self.vl = aero.VortexLattice(cfg)
+        self.vl = aero.VortexLattice(cfg) if sc.density > 0.0 else None
         self.joints = trajectory.Stacked(sc.joints[name] for name in JOINTS)
-        self.pending = None            # loads of the last evaluation at the committed time
+        self.steps = 0                 # committed steps
+        self.pending = None            # loads of the last kept evaluation
         self.last = {}
 
     def prescribed(self, t, q, qd):
-        """q, qd with the prescribed coordinates set from the trajectories at t; qdd for them."""
+        """The multibody's q, qd at t (the joints from their trajectories, theta_d + e for a
+        torsion wing), the trajectories' qdd, and theta_d's (angle, rate)."""
         q, qd = q.copy(), qd.copy()
         qdd = np.zeros(mb.NQ)
+        e, e_d = q[mb.TH], qd[mb.TH]
         q[3:], qd[3:], qdd[3:] = self.joints(t)
-        return q, qd, qdd
+        desired = (q[mb.TH], qd[mb.TH])
+        if self.tors is not None:
+            q[mb.TH] += e
+            qd[mb.TH] += e_d
+        return q, qd, qdd, desired
 
-    def accel(self, t, q, qd, free, keep: bool):
-        """qdd (7,) at (t, q, qd); keep=True stores the loads for the next commit."""
-        q, qd, qdd_p = self.prescribed(t, q, qd)
-        P = mb.poses(self.sc.model, q)
+    def _air(self, t, P, qd):
+        """tau_air (7,): both wings' generalised aerodynamic force, and the lattice's loads."""
+        if self.vl is None:
+            return np.zeros(mb.NQ), None
         d = (P.R_W @ self.X_W.reshape(3, -1)).reshape(self.X_W.shape)   # from the joint
         X = P.p_W[:, None, None] + d
         v_o = mb.point_jacobian(P, "W", P.p_W) @ qd
@@ -126,24 +147,62 @@ class Coupled:
         Xd = v_o[:, None, None] + np.stack([w[1] * d[2] - w[2] * d[1], w[2] * d[0] - w[0] * d[2],
                                             w[0] * d[1] - w[1] * d[0]])   # v_o + w x d
         if np.min(X[1]) < 0.0:
-            raise NumericalError(self.vl.steps, t, "the wing crosses the symmetry plane y = 0 "
+            raise NumericalError(self.steps, t, "the wing crosses the symmetry plane y = 0 "
                                  f"(y = {np.min(X[1]):.3g} m): reduce lead-lag or feathering")
         loads = self.vl.evaluate(X, Xd)
         # both wings: the right one adds the same generalised force in planar coordinates
-        tau_air = 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
-                                                 loads.moment_panel.sum(axis=1))
+        return 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
+                                              loads.moment_panel.sum(axis=1)), loads
+
+    def _feedforward(self, t, q, qd, qdd_p, desired, free, M, h):
+        """tau_ff of eq. (7) for one wing, N m (torsion.FEEDFORWARDS). "inertial": the torque
+        that makes the wing follow theta_d in vacuum at this thorax state: the partitioned
+        solve with theta prescribed and no air, at the desired pose."""
+        kind = self.tors.feedforward
+        if kind == "none":
+            return 0.0
+        if kind == "rigid":
+            return self.tors.rigid_feedforward(t, self.sc.period)
+        if q[mb.TH] != desired[0] or qd[mb.TH] != desired[1]:
+            q, qd = q.copy(), qd.copy()
+            q[mb.TH], qd[mb.TH] = desired
+            M, hi, hg = mb.dynamics_parts(self.sc.model, q, qd)
+            h = hi + hg
+        rigid = free.copy()
+        rigid[mb.TH] = False
+        _, tau = mb.solve_partitioned(M, h, rigid, qdd_p, np.zeros(mb.NQ))
+        return 0.5 * float(tau[mb.TH])
+
+    def accel(self, t, q, qd, free, keep: bool):
+        """The state's acceleration (7,) at (t, q, qd) (e_dd in the theta slot of a torsion
+        wing); keep=True stores the loads for the next commit and the record."""
+        q, qd, qdd_p, desired = self.prescribed(t, q, qd)
+        P = mb.poses(self.sc.model, q)
+        tau_air, loads = self._air(t, P, qd)
         M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
-        qdd, _ = mb.solve_partitioned(M, h_nograv + h_grav - tau_air, free, qdd_p,
-                                      np.zeros(mb.NQ))
+        tau_free = np.zeros(mb.NQ)
+        parts = None
+        if self.tors is not None and free[mb.TH]:
+            ff = self._feedforward(t, q, qd, qdd_p, desired, free, M, h_nograv + h_grav)
+            spring, damper = self.tors.flex(q[mb.TH] - desired[0], qd[mb.TH] - desired[1])
+            parts = (ff, spring, damper)
+            tau_free[mb.TH] = 2.0 * (ff + spring + damper)
+        qdd, tau = mb.solve_partitioned(M, h_nograv + h_grav - tau_air, free, qdd_p, tau_free)
         if not np.all(np.isfinite(qdd)):
-            raise NumericalError(self.vl.steps, t, "non-finite acceleration")
+            raise NumericalError(self.steps, t, "non-finite acceleration")
         if keep:
             self.pending = loads
-            self.last = dict(q=q, qd=qd, qdd=qdd, tau_air=tau_air, M=M, h_inertial=h_nograv)
+            self.last = dict(q=q, qd=qd, qdd=qdd, tau=tau, tau_air=tau_air, M=M,
+                             h_inertial=h_nograv, P=P, desired=desired, parts=parts)
+        if self.tors is not None:
+            qdd = qdd.copy()
+            qdd[mb.TH] -= qdd_p[mb.TH]          # the twist's: e_dd = theta_dd - theta_d_dd
         return qdd
 
     def commit(self):
-        self.vl.advance(self.pending)
+        if self.vl is not None:
+            self.vl.advance(self.pending)
+        self.steps += 1
 
 
 def sensor(last) -> tuple[np.ndarray, np.ndarray]:
@@ -154,57 +213,115 @@ def sensor(last) -> tuple[np.ndarray, np.ndarray]:
     return to_ldm(S), to_ldm(ta[:3])
 
 
-def run(sc: ButterflyScene, progress=None) -> FlightRun:
+def run(sc: ButterflyScene, progress=None, coupling: str | None = None) -> FlightRun:
     """Warm-up periods (thorax held at its starting state moving with its starting velocity,
     joints on their trajectories, so that the wake forms), then the recorded periods: the
-    thorax stays held when tethered and is released in free flight."""
+    thorax stays held when tethered and is released in free flight, and a passive torsion
+    wing's feathering joint is released, at theta_d + initial_offset with e_d = 0.
+
+    coupling: "heun", the paper's modified Euler with the air's loads of each stage (loose:
+    unstable for a torsion wing whose added inertia is near its own); "strong", its
+    corrector iterated to convergence (integrate.trapezoidal); None: strong with a torsion
+    wing, heun otherwise. A "rigid" feedforward without a table first runs the rigid scene
+    for one recorded period (the same warm-up) and takes its feathering torque.
+    """
+    if coupling not in (None, "heun", "strong"):
+        raise ValueError(f"coupling: expected 'heun' or 'strong', got {coupling!r}")
+    tors = sc.torsion
+    strong = (coupling or ("strong" if tors is not None else "heun")) == "strong"
+    pre_run = 0.0
+    if tors is not None and tors.feedforward == "rigid" and not tors.ff_table:
+        # the rigid run integrated as the torsion run will be (a free thorax's path depends
+        # on the integrator at O(dt^2)), so that undisturbed the two fly the same
+        rigid = run(dataclasses.replace(sc, torsion=None, periods=1),
+                    coupling="strong" if strong else "heun")
+        if rigid.error is not None or rigid.table.shape[0] < sc.steps_per_period:
+            out = FlightRun(sc, columns(sc), np.zeros((0, len(columns(sc)))),
+                            error=f"the rigid run for the feedforward failed: {rigid.error}")
+            out.summary = summarise(sc, out.table, out.columns, 0.0, out.error)
+            return out
+        pre_run = rigid.summary["wall_time_s"]
+        ff = rigid.table[:sc.steps_per_period, rigid.columns.index("tau_th")]
+        sc = dataclasses.replace(sc, torsion=dataclasses.replace(
+            tors, ff_table=tuple(float(v) for v in ff), ff_source="computed"))
+        tors = sc.torsion
     t_wall = time.perf_counter()
     cp = Coupled(sc)
     dt = sc.dt
     n_warm = sc.warmup_periods * sc.steps_per_period
     n_rec = sc.periods * sc.steps_per_period + 1
-    cols = COLUMNS_COMMON + (COLUMNS_TETHERED if sc.mode == "tethered" else ())
+    cols = columns(sc)
     table = np.zeros((n_rec, len(cols)))
-    # free flight releases the thorax (eq. 5: tau_cont1 = 0); the joints stay prescribed
-    thorax_free = np.array([True, True, True, False, False, False, False])
-    free_rec = thorax_free if sc.mode == "free" else np.zeros(mb.NQ, bool)
+    # free flight releases the thorax (eq. 5: tau_cont1 = 0); the joints stay prescribed,
+    # except a torsion wing's feathering
+    free_rec = np.zeros(mb.NQ, bool)
+    if sc.mode == "free":
+        free_rec[:3] = True
+    if tors is not None:
+        free_rec[mb.TH] = True
     v0 = np.array(sc.thorax_rates) if sc.mode == "free" else np.zeros(3)
     q = np.zeros(mb.NQ)
     qd = np.zeros(mb.NQ)
     q[:3] = np.array(sc.thorax) - v0 * n_warm * dt     # where the warm-up starts
     qd[:3] = v0
+    if tors is not None:
+        # the warm-up holds the wing at theta_d + offset, so that the release is no jump of
+        # the geometry (the lattice would read one as an impulse through its dG/dt)
+        q[mb.TH] = tors.initial_offset
     error = None
     done = 0
     total = n_warm + n_rec
+    a_next = None                  # a strong step's last evaluation: the next step's first
+    # the least squares of the coupling weigh a thorax speed like the rate of turn that
+    # moves the wing's mean chord as fast
+    scale = np.ones(mb.NQ)
+    scale[:2] = 1.0 / sc.planform.mean_chord
+    iterations = []
     for n in range(total):
         t = (n - n_warm) * dt                  # the recording starts at t = 0
         recording = n >= n_warm
         free = free_rec if recording else np.zeros(mb.NQ, bool)
-        if not free.any():
+        if not free[:3].any():
             # held thorax (moving at its starting velocity; still when tethered)
             q[:3] = np.array(sc.thorax) + v0 * t
             qd[:3] = v0
         try:
-            if free.any():
-                q_new, qd_new, _ = integrate.heun(_Stages(cp, free), t, q, qd, dt,
-                                                  between=cp.commit)
-            else:
+            if n == total - 1:
+                # the last recorded state: evaluate it (or take the strong step's last
+                # evaluation of it) and stop; a step beyond would never be recorded
+                if not (strong and a_next is not None and free.any()):
+                    cp.accel(t, q, qd, free, keep=True)
+                record = cp.last
+                q_new, qd_new = q, qd
+            elif not free.any():
                 # everything prescribed: the corrector's evaluation would change nothing
                 cp.accel(t, q, qd, free, keep=True)
                 cp.commit()
                 q_new, qd_new = q.copy(), qd.copy()
+            elif strong:
+                a0 = a_next if a_next is not None else cp.accel(t, q, qd, free, keep=True)
+                record = cp.last
+                cp.commit()
+                stage = lambda tt, qq, vv: cp.accel(tt, qq, vv, free, keep=True)
+                try:
+                    q_new, qd_new, a_next, k = integrate.trapezoidal(stage, t, q, qd, a0, dt,
+                                                                     free, scale)
+                except RuntimeError as exc:
+                    raise NumericalError(cp.steps, t, str(exc)) from None
+                iterations.append(k)
+            else:
+                q_new, qd_new, _ = integrate.heun(_Stages(cp, free), t, q, qd, dt,
+                                                  between=cp.commit)
+            if n < total - 1 and (not strong or not free.any()):
+                record = cp.last
+            if not free[:3].any():
                 q_new[:3] = np.array(sc.thorax) + v0 * (t + dt)
         except NumericalError as exc:
             error = (f"step {n - n_warm} (t = {t:.6g} s, counted from the start of the "
                      f"recording): {exc.what}")
             break
         if recording:
-            last = cp.last
-            row = [n - n_warm, t, *last["q"][:3], *last["qd"][:3], *last["q"][3:]]
-            if sc.mode == "tethered":
-                ldm, ldm_air = sensor(last)
-                row += [*ldm, *ldm_air]
-            table[n - n_warm] = row
+            table[n - n_warm] = record_row(sc, n - n_warm, t, record)
             done = n - n_warm + 1
         q, qd = q_new, qd_new
         if progress is not None:
@@ -212,6 +329,11 @@ def run(sc: ButterflyScene, progress=None) -> FlightRun:
     table = table[:done]
     out = FlightRun(sc, cols, table, error=error)
     out.summary = summarise(sc, table, cols, time.perf_counter() - t_wall, error)
+    if pre_run:
+        out.summary["torsion"]["feedforward_run_s"] = pre_run
+    if iterations:
+        out.summary["coupling_iterations"] = {"mean": float(np.mean(iterations)),
+                                              "max": int(np.max(iterations))}
     return out
 
 
@@ -225,6 +347,29 @@ class _Stages:
     def __call__(self, t, q, qd):
         keep, self.first = self.first, False
         return self.cp.accel(t, q, qd, self.free, keep=keep)
+
+
+def columns(sc: ButterflyScene) -> tuple:
+    return (COLUMNS_COMMON + (COLUMNS_TETHERED if sc.mode == "tethered" else ())
+            + (COLUMNS_TORSION if sc.torsion is not None else ()))
+
+
+def record_row(sc: ButterflyScene, step: int, t: float, last: dict) -> list:
+    """One timeseries row (columns(sc)) from a kept evaluation at t."""
+    q, qd, tau = last["q"], last["qd"], last["tau"]
+    joints = slice(mb.TH_A, mb.TH if sc.torsion is not None else mb.NQ)
+    P_joints = float(tau[joints] @ qd[joints])
+    P_air = float(last["tau_air"] @ qd)
+    E = 0.5 * float(qd @ last["M"] @ qd) + mb.potential(sc.model, last["P"])
+    row = [step, t, *q[:3], *qd[:3], *q[3:], last["desired"][0], 0.5 * tau[mb.TH],
+           P_joints, P_air, E]
+    if sc.mode == "tethered":
+        ldm, ldm_air = sensor(last)
+        row += [*ldm, *ldm_air]
+    if sc.torsion is not None:
+        parts = last["parts"] or (0.0, 0.0, 0.0)
+        row += [*parts, *(2.0 * p * qd[mb.TH] for p in parts)]
+    return row
 
 
 def dimensionless(sc: ButterflyScene) -> dict:
@@ -255,6 +400,24 @@ def cycle_statistics(y: np.ndarray, phase: np.ndarray) -> dict:
             "phase1": float((-ph / (2.0 * math.pi)) % 1.0)}
 
 
+def energy_balance(sc, table, cols) -> dict:
+    """Work of each torque over the recording, J (trapezoidal rule over the steps), against
+    the change of the mechanical energy: delta_E = W_joints + W_air (+ W_ff + W_spring +
+    W_damper of a torsion joint); residual = delta_E - the sum; relative_residual: residual
+    over the sum of the works' magnitudes. A held thorax does no work (it does not move; in
+    the tunnel it is still), a free one has no actuator."""
+    idx = {c: i for i, c in enumerate(cols)}
+    t = table[:, idx["t"]]
+    work = lambda c: float(np.sum(0.5 * (table[1:, idx[c]] + table[:-1, idx[c]]) * np.diff(t)))
+    names = ("joints", "air") + (("ff", "spring", "damper") if sc.torsion is not None else ())
+    W = {k: work("P_" + k) for k in names}
+    dE = float(table[-1, idx["E"]] - table[0, idx["E"]])
+    res = dE - sum(W.values())
+    gross = sum(abs(v) for v in W.values())
+    return {"work": W, "delta_E": dE, "residual": res,
+            "relative_residual": res / gross if gross > 0 else None}
+
+
 def summarise(sc, table, cols, wall, error) -> dict:
     idx = {c: i for i, c in enumerate(cols)}
     out = {"name": sc.name, "model": "butterfly", "mode": sc.mode, "steps": int(table.shape[0]),
@@ -282,6 +445,13 @@ def summarise(sc, table, cols, wall, error) -> dict:
         L, La = last[:, idx["L"]], last[:, idx["L_aero"]]
         peak = np.max(np.abs(L))
         out["inertial_peak_fraction_L"] = float(np.max(np.abs(L - La)) / peak) if peak else None
+    if table.shape[0] >= 2:
+        out["energy"] = energy_balance(sc, table, cols)
+    if sc.torsion is not None:
+        out["torsion"] = sc.torsion.summary()
+        twist = table[:, idx["th"]] - table[:, idx["th_des"]]
+        out["torsion"]["max_abs_twist_deg"] = (float(np.degrees(np.max(np.abs(twist))))
+                                               if twist.size else None)
     if sc.mode == "free":
         states = []
         for k in range(0, table.shape[0], m):

@@ -225,13 +225,17 @@ def dynamics(model: Model, q, qd, gravity: bool = True):
     return M, (h + grav if gravity else h)
 
 
+def potential(model: Model, P: Poses) -> float:
+    """Gravitational potential energy at the poses P, J (zero at z = 0)."""
+    return model.g * sum(k * link.mass * com[2] for _, link, _, _, com, k in _links(model, P))
+
+
 def energy(model: Model, q, qd, gravity: bool = True) -> float:
     """Kinetic plus potential energy, J (zero potential at z = 0)."""
     M, _ = dynamics(model, q, qd, gravity=False)
     E = 0.5 * float(qd @ M @ qd)
     if gravity:
-        P = poses(model, q)
-        E += model.g * sum(k * link.mass * com[2] for _, link, _, _, com, k in _links(model, P))
+        E += potential(model, poses(model, q))
     return E
 
 

@@ -59,3 +59,21 @@ def write_run(outdir, summary: dict, columns, table: np.ndarray, scene_raw: dict
     atomic_write(outdir / "scene.yaml", yaml.safe_dump(scene_raw, sort_keys=False))
     text = json.dumps(_json_safe(summary), indent=2, allow_nan=False) + "\n"
     atomic_write(outdir / "summary.json", text)
+
+
+def read_run(outdir) -> tuple[dict, tuple, np.ndarray]:
+    """(summary, columns, table) of an output folder written by write_run (its scene.yaml is
+    left to the caller's safe loader); OSError or ValueError when a file is missing or not
+    what write_run writes. A run with no rows gives a (0, len(columns)) table."""
+    outdir = Path(outdir)
+    summary = json.loads((outdir / "summary.json").read_text(encoding="utf-8"))
+    if not isinstance(summary, dict):
+        raise ValueError("summary.json is not a mapping")
+    with open(outdir / "timeseries.csv", encoding="utf-8") as fh:
+        columns = tuple(fh.readline().strip().split(","))
+        rows = fh.read()
+    table = (np.loadtxt(io.StringIO(rows), delimiter=",", ndmin=2) if rows.strip()
+             else np.zeros((0, len(columns))))
+    if table.shape[1] != len(columns):
+        raise ValueError("timeseries.csv has rows of another width than its header")
+    return summary, columns, table

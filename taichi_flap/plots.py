@@ -1,7 +1,8 @@
 """Figures of a butterfly run (matplotlib, offscreen): like the paper's Fig. 5 (tethered:
-joint angles and the sensor's L, D, M over the last period, total beside aerodynamic) and
+joint angles and the sensor's L, D, M over the last period, total beside aerodynamic),
 Figs. 7-8 (free flight: side view of the thorax path with the body and wings drawn at
-intervals). Reads a run's arrays; knows nothing of Taichi."""
+intervals, and the feathering theta beside theta_d) and Fig. 15 (runs compared). Reads a
+run's arrays; knows nothing of Taichi."""
 from __future__ import annotations
 
 import io
@@ -33,9 +34,11 @@ def write_flight_figures(outdir, run) -> None:
         fig, ax = plt.subplots(4, 1, figsize=(6.4, 8.4), sharex=True)
         for name, label in (("th_a", r"$\theta_a$"), ("beta", r"$\beta$"), ("eta", r"$\eta$"),
                             ("th", r"$\theta$")):
-            ax[0].plot(t[sel], np.degrees(tb[sel, idx[name]]), label=label)
+            line, = ax[0].plot(t[sel], np.degrees(tb[sel, idx[name]]), label=label)
+        ax[0].plot(t[sel], np.degrees(tb[sel, idx["th_des"]]), ":", color=line.get_color(),
+                   label=r"$\theta_d$")
         ax[0].set_ylabel("joint angle, deg")
-        ax[0].legend(ncol=4, fontsize=8)
+        ax[0].legend(ncol=5, fontsize=8)
         for a, (k, unit, f) in zip(ax[1:], (("L", "mN", 1e3), ("D", "mN", 1e3),
                                             ("M", "mN m", 1e3))):
             a.plot(t[sel], f * tb[sel, idx[k]], label="total")
@@ -47,7 +50,13 @@ def write_flight_figures(outdir, run) -> None:
         fig.suptitle(f"{sc.name}: tethered, U = {sc.speed} m/s (like Fig. 5)")
         _save(fig, outdir / "tethered.png")
         return
-    fig, ax = plt.subplots(figsize=(8.0, 4.2))
+    fig, (ax, ax_th) = plt.subplots(2, 1, figsize=(8.0, 6.4),
+                                    gridspec_kw={"height_ratios": [2.0, 1.0]})
+    ax_th.plot(t, np.degrees(tb[:, idx["th"]]), label=r"$\theta$")
+    ax_th.plot(t, np.degrees(tb[:, idx["th_des"]]), ":", label=r"$\theta_d$")
+    ax_th.set_xlabel("t, s")
+    ax_th.set_ylabel("feathering, deg")
+    ax_th.legend(fontsize=8)
     ax.plot(tb[:, idx["x"]], tb[:, idx["z"]], "k-", lw=0.8, label="thorax centre")
     every = max(1, sc.steps_per_period // 8)
     span = sc.planform.semispan
@@ -67,3 +76,36 @@ def write_flight_figures(outdir, run) -> None:
     ax.set_title(f"{sc.name}: free flight, side view (like Figs. 7-8); "
                  f"body blue, wing span red, root chord dotted")
     _save(fig, outdir / "free_flight.png")
+
+
+def write_comparison(path, runs) -> None:
+    """Two or more butterfly runs overlaid the way the paper's Fig. 15 compares the rigid and
+    the torsion wing: the thorax's x-z path, its pitch th_t and pitch acceleration (the
+    central difference of the recorded rate th_t_d, rad/s^2) over t, and the feathering
+    angle theta (solid) beside theta_d (dotted). runs: (label, columns, table) each, the
+    columns and rows of a run's timeseries.csv."""
+    fig, ax = plt.subplots(2, 2, figsize=(10.0, 7.0))
+    for label, cols, tb in runs:
+        idx = {c: i for i, c in enumerate(cols)}
+        t = tb[:, idx["t"]]
+        line, = ax[0, 0].plot(tb[:, idx["x"]], tb[:, idx["z"]], lw=1.0, label=label)
+        colour = line.get_color()
+        ax[0, 1].plot(t, np.degrees(tb[:, idx["th_t"]]), color=colour, lw=1.0)
+        rate = tb[:, idx["th_t_d"]]
+        if t.size >= 3:
+            ax[1, 0].plot(t, np.gradient(rate, t), color=colour, lw=0.8)
+        ax[1, 1].plot(t, np.degrees(tb[:, idx["th"]]), color=colour, lw=1.0)
+        if "th_des" in idx:
+            ax[1, 1].plot(t, np.degrees(tb[:, idx["th_des"]]), ":", color=colour, lw=1.0)
+    ax[0, 0].set_xlabel("x, m")
+    ax[0, 0].set_ylabel("z, m")
+    ax[0, 0].set_aspect("equal", adjustable="datalim")
+    ax[0, 0].legend(fontsize=8)
+    ax[0, 1].set_ylabel(r"thorax pitch $\theta_t$, deg")
+    ax[1, 0].set_ylabel(r"$\ddot\theta_t$, rad/s$^2$")
+    ax[1, 1].set_ylabel(r"feathering $\theta$ (solid), $\theta_d$ (dotted), deg")
+    for a in (ax[0, 1], ax[1, 0], ax[1, 1]):
+        a.set_xlabel("t, s")
+    fig.suptitle("thorax path, pitch, pitch acceleration and feathering (like Fig. 15)")
+    fig.tight_layout()
+    _save(fig, path)

@@ -6,6 +6,7 @@ Taichi.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from dataclasses import dataclass
@@ -396,10 +397,10 @@ def _parse_butterfly(data: dict, r: _Reader):
     from .flight import JOINTS, ButterflyScene
 
     r.only(data, "", {"name", "model", "preset", "mode", "fluid", "body", "wing", "kinematics",
-                      "thorax", "time", "wake", "arch", "loads"})
+                      "thorax", "time", "wake", "arch", "loads", "torsion"})
     name = _name(data, r)
     arch = r.choice(data, "arch", ("cpu", "gpu"), default="cpu")
-    r.choice(data, "preset", ("parantica_sita",), default="parantica_sita")
+    preset = r.choice(data, "preset", ("parantica_sita",), default="parantica_sita")
     mode = r.choice(data, "mode", ("tethered", "free"))
     fluid = r.section(data, "fluid", {"density", "speed", "kinematic_viscosity"})
     rho = r.num(fluid, "fluid.density", default=1.225, lo=0.0)      # 0: a run in vacuum
@@ -476,9 +477,91 @@ def _parse_butterfly(data: dict, r: _Reader):
         wk = {**wk, "core_growth": BUTTERFLY_CORE_GROWTH}
     vortex = _vortex_model(r, data, w, wk, nu, pf.mean_chord, spp // shed, spp // rollups,
                            BUTTERFLY_LOADS)
-    return ButterflyScene(
+    sc = ButterflyScene(
         name=name, file=r.file, mode=mode, model=model, planform=pf, nc=nc, ns=ns,
         spacing=spacing, density=rho, speed=speed, viscosity=nu, joints=joints, period=period,
         steps_per_period=spp, periods=periods, warmup_periods=warm, shed_per_period=shed,
         wake_periods=wake_periods, core_radius=core, shed_offset=offset, thorax=thorax,
         thorax_rates=rates, arch=arch, raw=data, vortex=vortex)
+    if "torsion" in data:
+        sc = dataclasses.replace(sc, torsion=_torsion(r, data, sc, preset))
+    return sc
+
+
+def _same_flight(sc, preset: str) -> dict:
+    """What a rigid run given as a torsion feedforward must share with the scene: all that
+    sets the rigid wing's feathering torque over its first recorded period."""
+    m = sc.model
+    return {"preset": preset, "mode": sc.mode, "kinematics": (sc.period, sc.joints),
+            "steps per period": sc.steps_per_period, "warm-up": sc.warmup_periods,
+            "fluid": (sc.density, sc.speed, sc.viscosity),
+            "body": tuple((k.mass, k.inertia.tobytes()) for k in (m.thorax, m.abdomen, m.wing))
+            + (m.g,), "panels": (sc.nc, sc.ns, sc.spacing),
+            "thorax": (sc.thorax, sc.thorax_rates),
+            "wake": (sc.shed_per_period, sc.wake_periods, sc.core_radius, sc.shed_offset),
+            "vortex model": sc.vortex}
+
+
+def _torsion(r: _Reader, data: dict, sc, preset: str):
+    """The torsion block (section 5.2) of the butterfly scene sc: a passive feathering joint
+    of one wing."""
+    from . import torsion as tmod
+
+    t = r.section(data, "torsion", {"stiffness", "damping_ratio", "feedforward",
+                                    "initial_offset_deg"})
+    K = r.num(t, "torsion.stiffness", default=6.0e-4, lo=0.0, lo_open=True, hi=1e3)
+    zeta = r.num(t, "torsion.damping_ratio", default=0.7, lo=0.0, hi=100.0)
+    offset = math.radians(r.num(t, "torsion.initial_offset_deg", default=0.0, lo=-90.0,
+                                hi=90.0))
+    ff = t.get("feedforward", "rigid")
+    table, source = (), ""
+    if isinstance(ff, dict):
+        r.only(ff, "torsion.feedforward", {"from"})
+        source = ff.get("from")
+        if not isinstance(source, str) or not source.strip():
+            r.fail("torsion.feedforward.from", f"expected a rigid run's output folder, got "
+                                               f"{_short(source)}")
+        table = _rigid_feedforward(r, source, _same_flight(sc, preset), sc.steps_per_period)
+        ff = "rigid"
+    elif ff not in tmod.FEEDFORWARDS:
+        r.fail("torsion.feedforward", f"expected one of: {', '.join(tmod.FEEDFORWARDS)}, or "
+                                      f"{{from: DIR}} (a rigid run's output folder), got "
+                                      f"{_short(ff)}")
+    inertia = tmod.feathering_inertia(sc.model.wing)
+    return tmod.Torsion(stiffness=K, damping=tmod.damping_coefficient(K, zeta, inertia),
+                        inertia=inertia, damping_ratio=zeta, feedforward=ff,
+                        initial_offset=offset,
+                        added_inertia=tmod.added_inertia_strip(sc.planform, sc.density),
+                        ff_table=table, ff_source=source)
+
+
+def _rigid_feedforward(r: _Reader, folder: str, same: dict, m: int) -> tuple:
+    """The feathering torque tau_th over the first recorded period (m steps) of the rigid run
+    in `folder` (a path from the current directory), after checking that it is a rigid run
+    of this scene (`same`: _same_flight)."""
+    from pathlib import Path
+
+    from . import output
+
+    key = "torsion.feedforward.from"
+    try:
+        summary, cols, table = output.read_run(folder)
+    except (OSError, ValueError) as exc:
+        r.fail(key, f"expected a run's output folder with summary.json, scene.yaml and "
+                    f"timeseries.csv; {_short(folder)}: {str(exc)[:120]}")
+    try:
+        raw = read_yaml(Path(folder) / "scene.yaml")
+        other = parse(raw, f"{folder}/scene.yaml")
+    except (SceneError, OSError) as exc:
+        r.fail(key, f"its scene.yaml is not a valid scene: {str(exc)[:160]}")
+    if (summary.get("model") != "butterfly" or "torsion" in summary or "torsion" in raw
+            or not hasattr(other, "mode")):
+        r.fail(key, f"expected a rigid (no torsion) butterfly run, {_short(folder)} is not")
+    mine = _same_flight(other, raw.get("preset", "parantica_sita"))
+    for k, v in same.items():
+        if mine[k] != v:
+            r.fail(key, f"expected a rigid run of this scene; {_short(folder)} has another {k}")
+    if ("tau_th" not in cols or "step" not in cols or table.shape[0] < m
+            or table[0, cols.index("step")] != 0):
+        r.fail(key, f"expected a recorded period with a tau_th column in {_short(folder)}")
+    return tuple(float(v) for v in table[:m, cols.index("tau_th")])

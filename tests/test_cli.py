@@ -194,3 +194,26 @@ def test_the_outline_scene_runs_and_flapping_lifts(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert s["error"] is None and s["settings"]["wake_rows"] == 48
     assert s["last_period_mean"]["CL"] > 0.0 > s["last_period_mean"]["CD"]
+
+
+def test_compare_overlays_runs_and_rejects_what_is_not_a_butterfly_run(tmp_path, capsys):
+    """`compare A B -o fig.png` writes the Fig. 15-like figure of two butterfly runs; a folder
+    that is not a run, or a single run, exits 2 with one line."""
+    from taichi_flap import api, scene as scene_mod
+
+    base = scene_mod.merge(yaml.safe_load((SCENES / "free_flight.yaml").read_text()),
+                           {"fluid": {"density": 0.0},
+                            "time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0}})
+    api.run(base, outdir=tmp_path / "rigid")
+    api.run(scene_mod.merge(base, {"torsion": {"feedforward": "inertial"}}),
+            outdir=tmp_path / "torsion")
+    fig = tmp_path / "fig15.png"
+    assert cli.main(["compare", str(tmp_path / "rigid"), str(tmp_path / "torsion"),
+                     "-o", str(fig)]) == 0
+    assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    capsys.readouterr()
+    for argv in (["compare", str(tmp_path / "rigid"), str(tmp_path / "nowhere"), "-o", str(fig)],
+                 ["compare", str(tmp_path / "rigid"), "-o", str(fig)]):
+        assert cli.main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("error:") and len(err.strip().splitlines()) == 1

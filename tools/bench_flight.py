@@ -9,7 +9,11 @@ scenes' cores and load model (the header prints them). Each runs its two warm-up
 
 - tethered (scenes/tethered.yaml): every coordinate is prescribed, so modified Euler's
   corrector evaluation would change nothing and the loop makes one evaluation a step;
-- free flight (scenes/free_flight.yaml): the thorax is free, two evaluations a step.
+- free flight (scenes/free_flight.yaml): the thorax is free, two evaluations a step;
+- the passive torsion scenes (scenes/tethered_torsion.yaml, free_flight_torsion.yaml): the
+  feathering joint is free and strongly coupled, about three evaluations a step; their
+  ratio to the rigid scene is printed (the rigid run a `rigid` feedforward computes first is
+  not timed).
 
 Each is run --repeat times (the machine is noisy; the minimum is the figure least disturbed
 by other load, the median the typical one). Then the recorded period of one run of each
@@ -64,6 +68,7 @@ def recorded_period_seconds(sc, at_start=None) -> float:
     run = flight.run(sc, progress=progress)
     if run.error:
         raise SystemExit(f"{sc.name}: {run.error}")
+    recorded_period_seconds.last = run
     return marks["end"] - marks["start"]
 
 
@@ -102,6 +107,12 @@ def main():
               f"{', '.join(f'{t:.2f}' for t in ts)})")
     ratio = min(res["free_flight"]) / min(res["tethered"])
     print(f"  free flight / tethered (min): {ratio:.2f}")
+    for name, rigid in (("tethered_torsion", "tethered"), ("free_flight_torsion", "free_flight")):
+        ts = [recorded_period_seconds(load(name, spp)) for _ in range(args.repeat)]
+        it = recorded_period_seconds.last.summary.get("coupling_iterations", {})
+        print(f"  {name:20s} min {min(ts):5.2f}  median {statistics.median(ts):5.2f}  "
+              f"({it.get('mean', 0):.2f} evaluations a step, strongly coupled); "
+              f"/ {rigid} (min): {min(ts) / min(res[rigid]):.2f}")
 
     for name in ("tethered", "free_flight"):
         sc = load(name, spp)
