@@ -108,7 +108,6 @@ class Coupled:
 
     def __init__(self, sc: ButterflyScene):
         self.sc = sc
-        self.tors = sc.torsion
         self.X_W, frac = wing_mesh(sc)
         steps_shed = sc.steps_per_period // sc.shed_per_period
         cfg = aero.AeroConfig(
@@ -131,7 +130,7 @@ class Coupled:
         e, e_d = q[mb.TH], qd[mb.TH]
         q[3:], qd[3:], qdd[3:] = self.joints(t)
         desired = (q[mb.TH], qd[mb.TH])
-        if self.tors is not None:
+        if self.sc.torsion is not None:
             q[mb.TH] += e
             qd[mb.TH] += e_d
         return q, qd, qdd, desired
@@ -158,11 +157,11 @@ class Coupled:
         """tau_ff of eq. (7) for one wing, N m (torsion.FEEDFORWARDS). "inertial": the torque
         that makes the wing follow theta_d in vacuum at this thorax state: the partitioned
         solve with theta prescribed and no air, at the desired pose."""
-        kind = self.tors.feedforward
+        kind = self.sc.torsion.feedforward
         if kind == "none":
             return 0.0
         if kind == "rigid":
-            return self.tors.rigid_feedforward(t, self.sc.period)
+            return self.sc.torsion.rigid_feedforward(t, self.sc.period)
         if q[mb.TH] != desired[0] or qd[mb.TH] != desired[1]:
             q, qd = q.copy(), qd.copy()
             q[mb.TH], qd[mb.TH] = desired
@@ -182,9 +181,10 @@ class Coupled:
         M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
         tau_free = np.zeros(mb.NQ)
         parts = None
-        if self.tors is not None and free[mb.TH]:
+        tors = self.sc.torsion
+        if tors is not None and free[mb.TH]:
             ff = self._feedforward(t, q, qd, qdd_p, desired, free, M, h_nograv + h_grav)
-            spring, damper = self.tors.flex(q[mb.TH] - desired[0], qd[mb.TH] - desired[1])
+            spring, damper = tors.flex(q[mb.TH] - desired[0], qd[mb.TH] - desired[1])
             parts = (ff, spring, damper)
             tau_free[mb.TH] = 2.0 * (ff + spring + damper)
         qdd, tau = mb.solve_partitioned(M, h_nograv + h_grav - tau_air, free, qdd_p, tau_free)
@@ -194,7 +194,7 @@ class Coupled:
             self.pending = loads
             self.last = dict(q=q, qd=qd, qdd=qdd, tau=tau, tau_air=tau_air, M=M,
                              h_inertial=h_nograv, P=P, desired=desired, parts=parts)
-        if self.tors is not None:
+        if self.sc.torsion is not None:
             qdd = qdd.copy()
             qdd[mb.TH] -= qdd_p[mb.TH]          # the twist's: e_dd = theta_dd - theta_d_dd
         return qdd
@@ -296,6 +296,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None) -> Fligh
             elif not free.any():
                 # everything prescribed: the corrector's evaluation would change nothing
                 cp.accel(t, q, qd, free, keep=True)
+                record = cp.last
                 cp.commit()
                 q_new, qd_new = q.copy(), qd.copy()
             elif strong:
@@ -312,8 +313,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None) -> Fligh
             else:
                 q_new, qd_new, _ = integrate.heun(_Stages(cp, free), t, q, qd, dt,
                                                   between=cp.commit)
-            if n < total - 1 and (not strong or not free.any()):
-                record = cp.last
+                record = cp.last               # the first stage's, kept
             if not free[:3].any():
                 q_new[:3] = np.array(sc.thorax) + v0 * (t + dt)
         except NumericalError as exc:

@@ -59,8 +59,8 @@ class Torsion:
 
     def rigid_feedforward(self, t: float, period: float) -> float:
         """tau_ff at t (s) from the rigid run's period, linear between its samples."""
-        tab = np.asarray(self.ff_table)
-        m = tab.size
+        tab = self.ff_table
+        m = len(tab)
         s = (t / period) % 1.0 * m
         k = int(round(s))
         if abs(s - k) < 1e-6:    # on a sample (the loop's steps): exactly that sample

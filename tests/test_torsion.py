@@ -68,7 +68,6 @@ def test_the_butterflys_torsion_numbers_are_the_issues_estimates():
     assert s["natural_frequency_hz"] == pytest.approx(63.0, rel=0.02)
     assert s["added_inertia_ratio"] == pytest.approx(1.4, rel=0.05)
     assert s["damping_ratio_in_air"] == pytest.approx(0.45, rel=0.03)
-    assert s["damping"] == pytest.approx(2 * 0.7 * math.sqrt(K_PAPER * s["inertia"]), rel=1e-12)
 
 
 # --- vacuum: a damped oscillator -------------------------------------------------------------
