@@ -27,3 +27,13 @@ kinematics:
 thorax: {x: 0.0, z: 0.0, pitch_deg: 20.0, xd: 1.0, zd: 0.0}
 time: {steps_per_period: 1000, periods: 2, warmup_periods: 2}
 wake: {shed_per_period: 20, periods: 2}
+# What the run saves besides its time series (docs/scenes.md, "output"): the vortex system
+# every T/20 (snapshots/, with ParaView files: open snapshots.pvd), the flow field like
+# Fig. 6 at the start and in the middle of the first downstroke (7 slices through the depth
+# y = -0.12 .. 0 m, the image side of the solved left wing; fields/), and a video of the
+# wake every T/40 (wake.mp4; it needs a Vulkan device, see the README)
+output:
+  snapshots: {every: 0.0048}
+  field: {plane: xz, y: [-0.12, 0.0], slices: 7, spacing: 0.004, times: [0.0, 0.024]}
+  video: {fps: 30, every: 0.0024, size: [1280, 720]}
+  vtk: true

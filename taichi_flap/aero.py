@@ -209,6 +209,10 @@ class VortexLattice:
         self.u_wake_prev = np.zeros((3, (cap + 1) * (ns + 1)))
         self.rollup_pts = np.zeros((3, (cap + 1) * (ns + 1)))
         self.rollup_c2 = np.zeros((cap + 1) * (ns + 1))
+        # the induced velocity each material vertex moved with at the last commit (rows of
+        # the wake after that commit's shedding; moved_shed: whether it shed)
+        self.u_moved = np.zeros((3, cap * (ns + 1)))
+        self.moved_rows, self.moved_shed = 0, False
         self.fresh_rows = 0     # lines released since the last roll-up (no velocity history)
         self.last_rollup = 0    # the committed step of the last roll-up evaluation
         self.gamma_prev = np.zeros(npan)
@@ -311,12 +315,16 @@ class VortexLattice:
         # extrapolated from the last two roll-up evaluations to the middle of the step (module
         # docstring; zero for a prescribed wake): a NumPy axpy on the wake's few hundred
         # vertices, where a kernel launch would cost more
+        moved = self.u_moved[:, :npts]
         if cfg.free_wake:
             w = (n_step - self.last_rollup + 0.5) / self.rollup_every
             u, up = self.u_wake[:, :npts], self.u_wake_prev[:, :npts]
-            flat[:, :npts] += cfg.dt * ((1.0 + w) * u - w * up) + self.v_inf_dt[:, None]
+            np.subtract((1.0 + w) * u, w * up, out=moved)
+            flat[:, :npts] += cfg.dt * moved + self.v_inf_dt[:, None]
         else:
+            moved[:] = 0.0
             flat[:, :npts] += self.v_inf_dt[:, None]
+        self.moved_rows, self.moved_shed = self.n_rows, n_step % cfg.shed_every == 0
         self.wake_age[:self.n_rows] += cfg.dt
 
     def _te_velocity(self) -> np.ndarray:
@@ -431,6 +439,31 @@ class VortexLattice:
         first = (self.last.shed_line if self.last is not None else self.wake_lines[:, 0])[:, None]
         lines = np.concatenate([first, self.wake_lines[:, : self.n_rows]], axis=1)
         return lines, self.wake_gamma[: self.n_rows].copy()
+
+    def lattice_state(self, result: AeroLoads) -> dict:
+        """The whole vortex system of the evaluation ``result`` of the step about to be
+        committed (call it before ``advance``): what that evaluation's solve and loads saw,
+        the arrays of taichi_flap/snapshots.py (its module docstring lists them). Copies."""
+        n = self.n_rows
+        return {"ring": result.ring.copy(), "ring_velocity": self.ring_d.to_numpy(),
+                "gamma": result.gamma.reshape(self.nc, self.ns).copy(),
+                "shed_line": result.shed_line.copy(),
+                "wake_lines": self.wake_lines[:, :n].copy(),
+                "wake_gamma": self.wake_gamma[:n].copy(), "wake_age": self.wake_age[:n].copy(),
+                "line_c2": result.line_c2[:self.nc + 2 + n].copy(),
+                "v_inf": self.v_inf.copy(), "symmetric": bool(self.sym)}
+
+    def moved_velocity(self, n_before: int) -> np.ndarray:
+        """The velocity (3, n_before, ns+1), m/s, freestream included, that each of the
+        n_before material lines held before the last ``advance`` moved with over that step:
+        its displacement over dt (to rounding). A line dropped at the wake's capacity did not
+        move: NaN."""
+        m = self.ns + 1
+        first = 1 if self.moved_shed else 0      # a shedding put the shed line first
+        out = np.full((3, n_before, m), np.nan)
+        keep = min(n_before, self.moved_rows - first)
+        out[:, :keep] = self.u_moved[:, first * m:(first + keep) * m].reshape(3, keep, m)
+        return out + self.v_inf[:, None, None]
 
     def wake_state(self) -> dict:
         """The material wake, newest line first: ``lines`` (3, n, ns+1) m, ``gamma`` (n, ns)

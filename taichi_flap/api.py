@@ -55,6 +55,23 @@ def load(scene_or_path, overrides: dict | None = None):
     return scene_or_path
 
 
+def _recorder(sc, out):
+    """The snapshots.Recorder of a scene's output block (None without snapshots or a folder:
+    snapshots are files), the folder cleared of an earlier run's snapshots and pictures."""
+    opts = sc.output
+    if out is None or opts is None or not opts.snapshot_times:
+        return None
+    from . import pictures, snapshots
+
+    pictures.clear(out)
+    if isinstance(sc, scene_mod.WingScene):
+        n_rec, model = sc.steps, "wing"
+    else:
+        n_rec, model = sc.periods * sc.steps_per_period + 1, "butterfly"
+    return snapshots.Recorder(out, snapshots.schedule(opts.snapshot_times, sc.dt, n_rec), sc.dt,
+                              {"name": sc.name, "model": model}, opts.vtk)
+
+
 def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool = True, *,
         progress: Callable[[int, int], None] | None = None, arch: str | None = None) -> Result:
     """Run one scene and return its Result.
@@ -63,7 +80,9 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     overrides: a nested mapping merged into the scene first (e.g. ``{"wing": {"panels":
     {"spanwise": 32}}}``).
     outdir: when given, summary.json, timeseries.csv, scene.yaml (and for a butterfly its
-    figure) are written there, each atomically, as ``python -m taichi_flap run -o`` does.
+    figure) are written there, each atomically, as ``python -m taichi_flap run -o`` does,
+    with what the scene's ``output:`` block asks for (snapshots, fields, video, ParaView
+    files; without outdir it is not made).
     quiet: no notes on stderr (e.g. that no GPU was found).
     progress: called as progress(step, steps) after every step.
     arch: "cpu" or "gpu", instead of the scene's own ``arch``.
@@ -82,15 +101,20 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     from . import runtime
 
     runtime.ensure(arch or sc.arch, quiet=quiet)
+    try:
+        recorder = _recorder(sc, out)
+    except OSError as exc:                      # an old run's pictures that cannot go
+        raise OutputError(f"cannot clear the old snapshots and pictures in {out}: "
+                          f"{exc.strerror or exc}") from None
     if isinstance(sc, scene_mod.WingScene):
         from . import simulate
 
-        r = simulate.run_wing(sc, progress=progress)
+        r = simulate.run_wing(sc, progress=progress, recorder=recorder)
         columns = tuple(simulate.COLUMNS)
     else:
         from . import flight
 
-        r = flight.run(sc, progress=progress)
+        r = flight.run(sc, progress=progress, recorder=recorder)
         columns = tuple(r.columns)
     if out is not None:
         try:
@@ -101,6 +125,12 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
                 from . import plots
 
                 plots.write_flight_figures(out, r)
+            if recorder is not None and recorder.error is not None:
+                raise recorder.error
+            if recorder is not None and recorder.taken:
+                from . import pictures
+
+                pictures.after_run(out, sc.output)
         except OSError as exc:
             raise OutputError(f"cannot write the results to {out}: "
                               f"{exc.strerror or exc}") from None

@@ -1,5 +1,6 @@
-"""Command line: ``python -m taichi_flap run SCENE.yaml [-o OUTDIR] [--quiet] [--arch gpu]``
-and ``python -m taichi_flap converge SCENE.yaml --vary KEY=V1,V2,V3 [...]``.
+"""Command line: ``python -m taichi_flap run SCENE.yaml [-o OUTDIR] [--quiet] [--arch gpu]``,
+``converge SCENE.yaml --vary KEY=V1,V2,V3 [...]``, ``compare RUN... -o FIG.png``, ``field
+RUN_DIR [--time T] [...]`` (Fig. 6) and ``render RUN_DIR [-o VIDEO.mp4] [--png]``.
 
 Exit status: 0 done; 2 bad input (one line naming the file, the key and what was expected);
 1 a numerical failure (one line naming the step; what was computed is still written).
@@ -7,6 +8,7 @@ Exit status: 0 done; 2 bad input (one line naming the file, the key and what was
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -88,6 +90,29 @@ the same overrides and scene, without error, is not run again. Exit status: 0 do
 """
 
 
+FIELD_HELP = """\
+The flow field of a run's snapshot, like the paper's Fig. 6: arrows of the induced
+velocity (relative to the mainstream) at the lattice points of several parallel planes,
+overlaid through the depth, with the wing and body outlines at that instant and a scale
+arrow in m/s. The run must have snapshots (a scene's output.snapshots key); the defaults
+are its scene's output.field, else: plane xz, 7 slices from the image side of the
+lattice to y = 0 (Fig. 6: --y -0.12:0), extents the lattice's box, spacing a 60th of it.
+
+Writes the figure and, beside it, field_T.npz (points, velocity (3, slices, n1, n2),
+m and m/s) and field_T.csv (slice, x, y, z, vx, vy, vz). Exit status: 0 done; 2 a bad
+request (no snapshots, a time without one, a plane with no points) in one line.
+"""
+
+RENDER_HELP = """\
+A 3D picture of each snapshot of a run (the wings shaded, the wake's panels coloured by
+their circulation with a colour bar, thorax and abdomen as ellipsoids, a camera that
+follows the body), as an MP4 video and, with --png, PNG frames. Offscreen Taichi GGUI,
+which needs a Vulkan device: on a machine without a GPU or display, the software
+driver (Debian: mesa-vulkan-drivers and libvulkan1). Without one the command says so
+and exits 2; --matplotlib draws the same view with Matplotlib, slower, anywhere.
+"""
+
+
 def _positive_int(text: str) -> int:
     try:
         n = int(text)
@@ -122,17 +147,53 @@ def main(argv=None) -> int:
                    help="output folder (default runs/<scene name>-converge/)")
     c.add_argument("--quiet", action="store_true",
                    help="no progress lines (warnings are still written)")
+    from .output_options import PLANES
+
     k = sub.add_parser("compare", help="overlay butterfly runs like Fig. 15",
                        description="Overlay two or more butterfly runs' output folders the "
                        "way Fig. 15 compares the rigid and the torsion wing: thorax x-z path, "
                        "pitch, pitch acceleration and the feathering angle beside theta_d.")
     k.add_argument("runs", nargs="+", metavar="RUN_DIR", help="output folders of runs")
     k.add_argument("-o", "--out", required=True, metavar="FIG.png", help="the figure to write")
-    args = p.parse_args(argv)
+    f = sub.add_parser("field", help="the flow field of a run's snapshot, like Fig. 6",
+                       description=FIELD_HELP,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    f.add_argument("run_dir", metavar="RUN_DIR", help="a run's output folder with snapshots")
+    f.add_argument("--time", type=_finite_float, metavar="T",
+                   help="the snapshot's time, s from the recording's start (default: the last)")
+    f.add_argument("--plane", choices=PLANES, help="the arrows' plane (default xz)")
+    for axis in "xyz":
+        f.add_argument(f"--{axis}", metavar="LO:HI", type=_span,
+                       help=f"the range of {axis}, m: the depth of the slices when {axis} is "
+                            "the plane's normal, else the plane's extent")
+    f.add_argument("--slices", type=_positive_int, help="planes through the depth (default 7)")
+    f.add_argument("--spacing", type=_positive_float, metavar="M",
+                   help="between the arrows' lattice points, m")
+    f.add_argument("-o", "--out", metavar="FIG.png", help="the figure (default RUN_DIR/fields/"
+                   "field_T.png; the numbers are written beside it)")
+    v = sub.add_parser("render", help="3D picture and MP4 video of a run's snapshots",
+                       description=RENDER_HELP,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    v.add_argument("run_dir", metavar="RUN_DIR", help="a run's output folder with snapshots")
+    v.add_argument("-o", "--out", metavar="VIDEO.mp4", help="the video (default RUN_DIR/wake.mp4)")
+    v.add_argument("--png", action="store_true", help="also each frame as frames/NNNN.png "
+                   "beside the video")
+    v.add_argument("--matplotlib", action="store_true",
+                   help="draw with Matplotlib instead of GGUI (no Vulkan needed; slower)")
+    v.add_argument("--fps", type=_positive_int, help="frames per second (default: the scene's "
+                   "output.video.fps, else 30)")
+    v.add_argument("--size", type=_size, metavar="WxH",
+                   help="frame size in pixels, even numbers (default: the scene's, else 1280x720)")
+    v.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = p.parse_args(_joined_ranges(argv if argv is not None else sys.argv[1:]))
     if args.cmd == "converge":
         return _converge(args)
     if args.cmd == "compare":
         return _compare(args)
+    if args.cmd == "field":
+        return _field(args)
+    if args.cmd == "render":
+        return _render(args)
 
     from . import scene as scene_mod
     from .errors import SceneError
@@ -167,6 +228,158 @@ def main(argv=None) -> int:
         else:
             what = f"{s.get('seconds_per_period', 0):.2f} s per period"
         print(f"{sc.name}: {s['steps']} steps in {s['wall_time_s']:.1f} s; {what}; wrote {outdir}/")
+    return 0
+
+
+def _joined_ranges(argv) -> list:
+    """``--y -0.12:0`` as ``--y=-0.12:0``: argparse takes a value that starts with '-' for an
+    option."""
+    argv, out, i = list(argv), [], 0
+    while i < len(argv):
+        if argv[i] in ("--x", "--y", "--z") and i + 1 < len(argv) and argv[i + 1][:1] == "-" \
+                and ":" in argv[i + 1]:
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(argv[i])
+        i += 1
+    return out
+
+
+def _span(text: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected LO:HI in m, got {text[:40]!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise argparse.ArgumentTypeError(f"expected LO:HI with LO < HI, got {text[:40]!r} (an "
+                                         "empty range has no points)")
+    return lo, hi
+
+
+def _finite_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"expected a number, got {text[:40]!r}")
+    return v
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = 0.0
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text[:40]!r}")
+    return v
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        w = h = 0
+    if not (16 <= w <= 7680 and 16 <= h <= 7680 and w % 2 == 0 and h % 2 == 0):
+        raise argparse.ArgumentTypeError(f"expected WxH in pixels, even numbers from 16 to "
+                                         f"7680, got {text[:40]!r}")
+    return w, h
+
+
+def _run_options(run_dir):
+    """The output options of a run's scene.yaml (defaults when it cannot be read)."""
+    from . import scene as scene_mod
+    from .errors import SceneError
+    from .output_options import OutputOptions
+
+    try:
+        return scene_mod.parse(scene_mod.read_yaml(Path(run_dir) / "scene.yaml"),
+                               str(Path(run_dir) / "scene.yaml")).output or OutputOptions()
+    except (SceneError, OSError):
+        return OutputOptions()
+
+
+def _check_run(run_dir) -> str | None:
+    from . import snapshots
+
+    if not Path(run_dir).is_dir():
+        return f"{run_dir}: no such run folder"
+    try:
+        if not snapshots.listing(run_dir):
+            return (f"{run_dir}: the run has no snapshots (add output: {{snapshots: "
+                    "{every: S}} to its scene and run it again)")
+    except ValueError as exc:
+        return str(exc)
+    return None
+
+
+def _field(args) -> int:
+    import dataclasses
+
+    from . import pictures
+    from .output_options import FieldSpec
+
+    problem = _check_run(args.run_dir)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
+    spec = _run_options(args.run_dir).field or FieldSpec()
+    if args.plane:
+        spec = dataclasses.replace(spec, plane=args.plane, depth=None, extent=(None, None))
+    a, b, c = ("xyz"[k] for k in spec.axes)
+    ranges = {k: getattr(args, k) for k in "xyz"}
+    spec = dataclasses.replace(
+        spec, depth=ranges[c] or spec.depth,
+        extent=(ranges[a] or spec.extent[0], ranges[b] or spec.extent[1]),
+        slices=args.slices or spec.slices, spacing=args.spacing or spec.spacing)
+    folder = Path(args.out).parent if args.out else None
+    try:
+        done = pictures.field_picture(args.run_dir, args.time, spec, args.out, folder)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"error: cannot write the field: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    print(f"t = {done['t']:.6g} s: wrote {done['png']} ({done['arrows']} arrows), "
+          f"{done['npz']}, {done['csv']}")
+    return 0
+
+
+def _render(args) -> int:
+    from . import pictures, render
+
+    problem = _check_run(args.run_dir)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
+    opts = _run_options(args.run_dir).video
+    fps = args.fps or (opts.fps if opts else 30)
+    size = args.size or (opts.size if opts else (1280, 720))
+    out = Path(args.out) if args.out else Path(args.run_dir) / pictures.VIDEO
+    frames = pictures.video_frames(args.run_dir, opts.every if opts else None)
+    bar = _Progress(args.quiet)
+    t0 = time.perf_counter()
+    try:
+        n = render.video(frames, out, fps, size, out.parent / "frames" if args.png else None,
+                         "matplotlib" if args.matplotlib else "ggui", progress=bar)
+    except render.Unavailable as exc:
+        bar.close()
+        print(f"error: {exc}; install Debian's mesa-vulkan-drivers and libvulkan1 (README), or "
+              "draw with Matplotlib: add --matplotlib", file=sys.stderr)
+        return 2
+    except (OSError, ValueError, RuntimeError) as exc:    # RuntimeError: ffmpeg's, Taichi's
+        bar.close()
+        print(f"error: cannot render {args.run_dir}: "
+              f"{str(getattr(exc, 'strerror', None) or exc)[:200]}", file=sys.stderr)
+        return 2
+    bar.close()
+    wall = time.perf_counter() - t0
+    if not args.quiet:
+        print(f"wrote {out}: {n} frames of {size[0]}x{size[1]} at {fps} frames/s "
+              f"({n / wall:.1f} frames/s rendered)")
     return 0
 
 

@@ -60,6 +60,7 @@ class ButterflyScene:
     raw: dict
     vortex: object                 # scene.VortexModel: cores, roll-up, load model
     torsion: object = None         # torsion.Torsion: a passive feathering joint, or rigid
+    output: object = None          # output_options.OutputOptions (None: none asked for)
 
     @property
     def dt(self) -> float:
@@ -106,8 +107,10 @@ class Coupled:
     follows theta_d keeps e = 0 to rounding. In vacuum (density 0) there is no lattice.
     """
 
-    def __init__(self, sc: ButterflyScene):
+    def __init__(self, sc: ButterflyScene, recorder=None):
         self.sc = sc
+        self.recorder = recorder       # snapshots.Recorder, or None
+        self.n_warm = sc.warmup_periods * sc.steps_per_period
         self.X_W, frac = wing_mesh(sc)
         steps_shed = sc.steps_per_period // sc.shed_per_period
         cfg = aero.AeroConfig(
@@ -136,9 +139,10 @@ class Coupled:
         return q, qd, qdd, desired
 
     def _air(self, t, P, qd):
-        """tau_air (7,): both wings' generalised aerodynamic force, and the lattice's loads."""
+        """tau_air (7,): both wings' generalised aerodynamic force, the lattice's loads and the
+        left wing's panel vertices X (3, nc+1, ns+1) in I, m."""
         if self.vl is None:
-            return np.zeros(mb.NQ), None
+            return np.zeros(mb.NQ), None, None
         d = (P.R_W @ self.X_W.reshape(3, -1)).reshape(self.X_W.shape)   # from the joint
         X = P.p_W[:, None, None] + d
         v_o = mb.point_jacobian(P, "W", P.p_W) @ qd
@@ -151,7 +155,7 @@ class Coupled:
         loads = self.vl.evaluate(X, Xd)
         # both wings: the right one adds the same generalised force in planar coordinates
         return 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
-                                              loads.moment_panel.sum(axis=1)), loads
+                                              loads.moment_panel.sum(axis=1)), loads, X
 
     def _feedforward(self, t, q, qd, qdd_p, desired, free, M, h):
         """tau_ff of eq. (7) for one wing, N m (torsion.FEEDFORWARDS). "inertial": the torque
@@ -177,7 +181,7 @@ class Coupled:
         wing); keep=True stores the loads for the next commit and the record."""
         q, qd, qdd_p, desired = self.prescribed(t, q, qd)
         P = mb.poses(self.sc.model, q)
-        tau_air, loads = self._air(t, P, qd)
+        tau_air, loads, X = self._air(t, P, qd)
         M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
         tau_free = np.zeros(mb.NQ)
         parts = None
@@ -193,16 +197,36 @@ class Coupled:
         if keep:
             self.pending = loads
             self.last = dict(q=q, qd=qd, qdd=qdd, tau=tau, tau_air=tau_air, M=M,
-                             h_inertial=h_nograv, P=P, desired=desired, parts=parts)
+                             h_inertial=h_nograv, P=P, desired=desired, parts=parts, X=X)
         if self.sc.torsion is not None:
             qdd = qdd.copy()
             qdd[mb.TH] -= qdd_p[mb.TH]          # the twist's: e_dd = theta_dd - theta_d_dd
         return qdd
 
     def commit(self):
+        """Commit the kept evaluation (a snapshot of it first when the recorder wants one)."""
         if self.vl is not None:
+            rec, k = self.recorder, self.steps - self.n_warm
+            snap = rec is not None and rec.wants(k)
+            if snap:
+                rec.before(k, self.vl, self.pending, self.last["X"],
+                           body_ellipsoids(self.sc, self.last["P"], self.last["q"]))
             self.vl.advance(self.pending)
+            if snap:
+                rec.after(self.vl)
         self.steps += 1
+
+
+def body_ellipsoids(sc: ButterflyScene, P, q) -> dict:
+    """The snapshot's body keys (taichi_flap/snapshots.py): thorax and abdomen as the uniform
+    ellipsoids of the preset (taichi_flap/butterfly.py), centres and axes in I."""
+    from . import butterfly
+
+    return {"body_centre": np.stack([P.p_B + P.R_B @ sc.model.thorax.com,
+                                     P.p_A + P.R_A @ sc.model.abdomen.com]),
+            "body_rotation": np.stack([P.R_B, P.R_A]),
+            "body_axes": np.array([butterfly.THORAX_AXES, butterfly.ABDOMEN_AXES]),
+            "q": np.asarray(q, float).copy()}
 
 
 def sensor(last) -> tuple[np.ndarray, np.ndarray]:
@@ -213,7 +237,8 @@ def sensor(last) -> tuple[np.ndarray, np.ndarray]:
     return to_ldm(S), to_ldm(ta[:3])
 
 
-def run(sc: ButterflyScene, progress=None, coupling: str | None = None) -> FlightRun:
+def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
+        recorder=None) -> FlightRun:
     """Warm-up periods (thorax held at its starting state moving with its starting velocity,
     joints on their trajectories, so that the wake forms), then the recorded periods: the
     thorax stays held when tethered and is released in free flight, and a passive torsion
@@ -224,6 +249,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None) -> Fligh
     corrector iterated to convergence (integrate.trapezoidal); None: strong with a torsion
     wing, heun otherwise. A "rigid" feedforward without a table first runs the rigid scene
     for one recorded period (the same warm-up) and takes its feathering torque.
+    recorder: a snapshots.Recorder that takes the snapshots it wants of the recording.
     """
     if coupling not in (None, "heun", "strong"):
         raise ValueError(f"coupling: expected 'heun' or 'strong', got {coupling!r}")
@@ -246,7 +272,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None) -> Fligh
             tors, ff_table=tuple(float(v) for v in ff), ff_source="computed"))
         tors = sc.torsion
     t_wall = time.perf_counter()
-    cp = Coupled(sc)
+    cp = Coupled(sc, recorder)
     dt = sc.dt
     n_warm = sc.warmup_periods * sc.steps_per_period
     n_rec = sc.periods * sc.steps_per_period + 1
@@ -292,6 +318,8 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None) -> Fligh
                 if not (strong and a_next is not None and free.any()):
                     cp.accel(t, q, qd, free, keep=True)
                 record = cp.last
+                if recorder is not None and recorder.wants(n - n_warm):
+                    cp.commit()                # for the snapshot's wake velocity
                 q_new, qd_new = q, qd
             elif not free.any():
                 # everything prescribed: the corrector's evaluation would change nothing

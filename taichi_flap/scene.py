@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from . import kinematics, scene_file, wing
+from .output_options import PLANES, FieldSpec, OutputOptions, VideoSpec
 from .errors import SceneError
 
 
@@ -40,6 +41,7 @@ class WingScene:
     arch: str                 # "cpu" | "gpu"
     raw: dict                 # the scene as read, for the copy in the output folder
     vortex: "VortexModel"     # cores, roll-up schedule and load model
+    output: OutputOptions = OutputOptions()   # snapshots, fields, video, ParaView files
 
     @property
     def steps(self) -> int:
@@ -182,6 +184,7 @@ def _short(v) -> str:
 MAX_STEPS = 10_000_000
 MAX_PANELS = 4_000                 # matrix and its segment scratch: ~3 panels^2 doubles
 MAX_WAKE_VERTICES = 2_000_000      # wake rows x (spanwise panels + 1)
+MAX_SNAPSHOTS = 10_000             # snapshots/NNNN.npz
 # The butterfly's numerical defaults (docs/scenes.md says why; scenes/convergence/ measures
 # them): rows shed per period, the wake core at shedding as a fraction of the mean chord,
 # its growth, and the load model
@@ -259,7 +262,7 @@ def _name(data: dict, r: _Reader) -> str:
 def _parse_wing(data: dict, r: _Reader) -> WingScene:
     file = r.file
     r.only(data, "", {"name", "model", "fluid", "wing", "motion", "time", "wake", "arch",
-                      "loads"})
+                      "loads", "output"})
     name = _name(data, r)
     arch = r.choice(data, "arch", ("cpu", "gpu"), default="cpu")
     fluid = r.section(data, "fluid", {"density", "speed", "kinematic_viscosity"})
@@ -360,10 +363,11 @@ def _parse_wing(data: dict, r: _Reader) -> WingScene:
     offset = r.num(wk, "wake.shed_offset", default=0.25, lo=0.0, lo_open=True, hi=1.0)
     vortex = _vortex_model(r, data, w, wk, nu, c, shed_every, rollup_every, "kutta_joukowski")
 
-    return WingScene(name=name, file=file, density=rho, speed=speed, planform=planform, nc=nc,
-                     ns=ns, spacing=spacing, symmetric=symmetric, motion=motion, dt=dt,
-                     duration=duration, free_wake=free, shed_every=shed_every, wake_rows=rows,
-                     core_radius=core, shed_offset=offset, arch=arch, raw=data, vortex=vortex)
+    sc = WingScene(name=name, file=file, density=rho, speed=speed, planform=planform, nc=nc,
+                   ns=ns, spacing=spacing, symmetric=symmetric, motion=motion, dt=dt,
+                   duration=duration, free_wake=free, shed_every=shed_every, wake_rows=rows,
+                   core_radius=core, shed_offset=offset, arch=arch, raw=data, vortex=vortex)
+    return dataclasses.replace(sc, output=_output(r, data, (sc.steps - 1) * dt, dt))
 
 
 def _default_rollups(steps: int, shed: int) -> int:
@@ -397,7 +401,7 @@ def _parse_butterfly(data: dict, r: _Reader):
     from .flight import JOINTS, ButterflyScene
 
     r.only(data, "", {"name", "model", "preset", "mode", "fluid", "body", "wing", "kinematics",
-                      "thorax", "time", "wake", "arch", "loads", "torsion"})
+                      "thorax", "time", "wake", "arch", "loads", "torsion", "output"})
     name = _name(data, r)
     arch = r.choice(data, "arch", ("cpu", "gpu"), default="cpu")
     preset = r.choice(data, "preset", ("parantica_sita",), default="parantica_sita")
@@ -485,7 +489,113 @@ def _parse_butterfly(data: dict, r: _Reader):
         thorax_rates=rates, arch=arch, raw=data, vortex=vortex)
     if "torsion" in data:
         sc = dataclasses.replace(sc, torsion=_torsion(r, data, sc, preset))
-    return sc
+    opts = _output(r, data, periods * period, sc.dt)
+    # in vacuum there is no vortex system: the block is checked, and asks for nothing
+    return dataclasses.replace(sc, output=opts if rho > 0.0 else OutputOptions())
+
+
+def _times(r: _Reader, d: dict, key: str, t_end: float, dt: float) -> tuple[float, ...]:
+    """A list of times (s) within the recording [0, t_end]."""
+    v = d.get(key.rsplit(".", 1)[-1])
+    if not isinstance(v, list) or not v or len(v) > MAX_SNAPSHOTS:
+        r.fail(key, f"expected a list of 1 to {MAX_SNAPSHOTS} times in s, got {_short(v)}")
+    out = []
+    for i, x in enumerate(v):
+        t = r.num({f"{key.rsplit('.', 1)[-1]}[{i}]": x}, f"{key}[{i}]")
+        if not -0.5 * dt <= t <= t_end + 0.5 * dt:
+            r.fail(f"{key}[{i}]", f"expected a time within the recording, 0 to {t_end:.6g} s, "
+                                  f"got {t:.6g}")
+        out.append(min(max(t, 0.0), t_end))
+    return tuple(out)
+
+
+def _every(r: _Reader, d: dict, key: str, t_end: float, dt: float) -> float:
+    """An interval in s; one below the step dt is the step (a coarser run of the same scene,
+    e.g. a convergence study's, keeps working)."""
+    every = max(r.num(d, key, lo=0.0, lo_open=True), dt)
+    if t_end / every + 1 > MAX_SNAPSHOTS:
+        r.fail(key, f"expected at most {MAX_SNAPSHOTS} snapshots over the {t_end:.6g} s "
+                    f"recorded, got one every {every:.6g} s")
+    return every
+
+
+def _range(r: _Reader, d: dict, key: str):
+    """[lo, hi] in m, lo < hi, or None when absent."""
+    name = key.rsplit(".", 1)[-1]
+    if name not in d:
+        return None
+    v = d[name]
+    if not isinstance(v, list) or len(v) != 2:
+        r.fail(key, f"expected [lo, hi] in m, got {_short(v)}")
+    lo = r.num({f"{name}[0]": v[0]}, f"{key}[0]", lo=-1e3, hi=1e3)
+    hi = r.num({f"{name}[1]": v[1]}, f"{key}[1]", lo=-1e3, hi=1e3)
+    if not lo < hi:
+        r.fail(key, f"expected lo < hi, got [{lo:.6g}, {hi:.6g}]")
+    return (lo, hi)
+
+
+def _output(r: _Reader, data: dict, t_end: float, dt: float) -> OutputOptions:
+    """The optional ``output:`` block (both models): snapshots, field, video, vtk."""
+    from .snapshots import times_every
+
+    out = r.section(data, "output", {"snapshots", "field", "video", "vtk"}, required=False)
+    if not out:
+        return OutputOptions()
+    times = []
+    if "snapshots" in out:
+        sn = r.section(out, "output.snapshots", {"every", "times"})
+        if ("every" in sn) == ("times" in sn):
+            r.fail("output.snapshots", "expected one of every (s) or times (a list of s)")
+        times += (times_every(_every(r, sn, "output.snapshots.every", t_end, dt), t_end)
+                  if "every" in sn else list(_times(r, sn, "output.snapshots.times", t_end, dt)))
+    field = None
+    if "field" in out:
+        f = r.section(out, "output.field", {"plane", "x", "y", "z", "slices", "spacing",
+                                            "times"})
+        plane = r.choice(f, "output.field.plane", PLANES, default="xz")
+        a, b = ("xyz".index(c) for c in plane)
+        normal = "xyz"[3 - a - b]
+        for c in "xyz":
+            _range(r, f, f"output.field.{c}")
+        slices = r.num(f, "output.field.slices", default=7, lo=1, hi=1000, integer=True)
+        spacing = (r.num(f, "output.field.spacing", lo=0.0, lo_open=True, hi=1e3)
+                   if "spacing" in f else None)
+        ftimes = _times(r, f, "output.field.times", t_end, dt) if "times" in f else ()
+        if not ftimes and not times:
+            r.fail("output.field", "expected times (a list of s), or output.snapshots to draw "
+                                   "the field at")
+        field = FieldSpec(plane=plane, depth=_range(r, f, f"output.field.{normal}"),
+                          slices=slices, spacing=spacing,
+                          extent=(_range(r, f, f"output.field.{plane[0]}"),
+                                  _range(r, f, f"output.field.{plane[1]}")),
+                          times=ftimes or tuple(times))
+        times += list(field.times)
+    video = None
+    if "video" in out:
+        v = r.section(out, "output.video", {"fps", "every", "size"})
+        size = v.get("size", [1280, 720])
+        if (not isinstance(size, list) or len(size) != 2
+                or any(isinstance(x, bool) or not isinstance(x, int) for x in size)
+                or not all(16 <= x <= 7680 and x % 2 == 0 for x in size)):
+            r.fail("output.video.size", f"expected [width, height] in pixels, each an even "
+                                        f"integer from 16 to 7680, got {_short(size)}")
+        every = _every(r, v, "output.video.every", t_end, dt) if "every" in v else None
+        if every is None and not times:
+            r.fail("output.video", "expected every (s), or output.snapshots to make the frames of")
+        video = VideoSpec(fps=r.num(v, "output.video.fps", default=30, lo=1, hi=240,
+                                    integer=True), every=every, size=(size[0], size[1]))
+        if every is not None:
+            times += times_every(every, t_end)
+    vtk = r.boolean(out, "output.vtk", False)
+    if vtk and not times:
+        r.fail("output.vtk", "expected snapshot times (output.snapshots, or a field's or a "
+                             "video's): the ParaView files are the snapshots")
+    # times that fall on the same step are one snapshot
+    steps = sorted({int(round(t / dt)) for t in times})
+    if len(steps) > MAX_SNAPSHOTS:
+        r.fail("output", f"expected at most {MAX_SNAPSHOTS} snapshots in all")
+    return OutputOptions(snapshot_times=tuple(n * dt for n in steps), field=field,
+                         video=video, vtk=vtk)
 
 
 def _same_flight(sc, preset: str) -> dict:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import aero, wing
+from . import aero, snapshots, wing
 from .errors import NumericalError
 from .scene import WingScene
 
@@ -53,9 +53,10 @@ def reference(scene: WingScene) -> tuple[float, float, float]:
     return 0.5 * scene.density * scene.speed ** 2, 2.0 * pf.half_area, pf.mean_chord
 
 
-def run_wing(scene: WingScene, progress=None) -> WingRun:
+def run_wing(scene: WingScene, progress=None, recorder=None) -> WingRun:
     """Run a wing scene. progress(step, steps) is called after every step. A NumericalError
-    ends the run early; what was computed is kept and the error is recorded."""
+    ends the run early; what was computed is kept and the error is recorded. recorder: a
+    snapshots.Recorder that takes the snapshots it wants."""
     t_wall = time.perf_counter()
     vl, X_W = build(scene)
     q, S, c = reference(scene)
@@ -71,7 +72,12 @@ def run_wing(scene: WingScene, progress=None) -> WingRun:
         X, Xd = m.place(X_W, t)
         try:
             res = vl.evaluate(X, Xd)
+            snap = recorder is not None and recorder.wants(n)
+            if snap:
+                recorder.before(n, vl, res, X, snapshots.no_body())
             vl.advance(res)
+            if snap:
+                recorder.after(vl)
         except NumericalError as exc:
             error = str(exc)
             break

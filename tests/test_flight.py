@@ -90,6 +90,12 @@ def test_free_flight_scene_runs_and_records_the_thorax(tmp_path):
     assert cli.main(["run", str(p), "-o", str(out), "--quiet"]) == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["error"] is None and len(s["period_states"]) == 3
+    # the scene's output block: snapshots every T/20 (and the video's T/40 between them:
+    # 81 over the two periods), two Fig. 6 fields, the video and the ParaView collection
+    assert len(list((out / "snapshots").glob("*.npz"))) == 81
+    for name in ("fields/field_0.000000.png", "fields/field_0.024000.csv", "wake.mp4",
+                 "snapshots.pvd", "snapshots/0080.vtp"):
+        assert (out / name).is_file(), name
     tb = np.genfromtxt(out / "timeseries.csv", delimiter=",", names=True)
     assert np.all(np.isfinite(tb["x"])) and tb["x"][-1] > tb["x"][0]     # it moves forward
     # released: the thorax is no longer held at its starting velocity and attitude

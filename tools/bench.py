@@ -2,8 +2,8 @@
 
 Run from the repository root:
 
-    python tools/bench.py            # full run, about 40 to 90 s on 2 cores (by the machine)
-    python tools/bench.py --quick    # small sizes, about 10 s
+    python tools/bench.py            # full run, about 1 to 2 minutes on 2 cores
+    python tools/bench.py --quick    # small sizes, about 40 s
 
 What it measures
 ----------------
@@ -47,6 +47,13 @@ What it measures
    is the number of segment evaluations the part asks of the Biot-Savart kernel and
    "BS rate" that number over the part's time: near the rate of (a) in section 1, the part
    is bound by the kernel; well below it, by the rest (solve, small kernels, Python).
+
+3. Pictures (issue 9's targets): a tethered butterfly run (scenes/tethered.yaml, 100 steps a
+   period, the paper's two-period wake) with snapshots over its recorded period; on the
+   middle one, the Fig. 6 field at the paper's density (7 slices y = -0.12..0 m, 0.004 m
+   apart, over the lattice's box: some 2e4 points; target under 1 s) and its figure; then
+   the snapshots rendered offscreen by GGUI at 1280 x 720 (target >= 10 frames/s on the
+   CPU), the whole video with its MP4 encoding, and the Matplotlib fallback.
 
 The machine the numbers come from is printed at the top. On a shared machine timings vary
 from run to run, by up to a factor of two while something else runs; compare numbers from
@@ -433,6 +440,76 @@ def print_steps(results):
         print(f"free / prescribed wake time per step: {ratio:.1f}")
 
 
+# ---------------------------------------------------------------------- 3. pictures
+def bench_pictures(n_frames):
+    """The Fig. 6 field at the paper's density and the video's rendering rate, on a snapshot
+    of the tethered butterfly with the paper's wake (two periods, 40 rows)."""
+    import tempfile
+
+    from taichi_flap import api, field, field_figure, render, snapshots, view
+    from taichi_flap.output_options import FieldSpec
+
+    out = Path(tempfile.mkdtemp(prefix="bench_pictures_"))
+    t_end = 0.096
+    every = t_end / n_frames
+    over = {"time": {"steps_per_period": 100, "warmup_periods": 2, "periods": 1},
+            "output": {"snapshots": {"every": every}}}
+    api.run(ROOT / "scenes" / "tethered.yaml", over, outdir=out)
+    paths = [p for _, p in snapshots.listing(out)]
+    snap = snapshots.read(paths[len(paths) // 2])
+    spec = FieldSpec(plane="xz", depth=(-0.12, 0.0), slices=7, spacing=0.004)
+    field.evaluate(snap, spec)                                  # compile
+    t0 = time.perf_counter()
+    f = field.evaluate(snap, spec)
+    t_field = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    field_figure.draw(f, snap, out / "fig6.png")
+    t_fig = time.perf_counter() - t0
+    n_pts = f["points"][0].size
+    n_seg = field.segments(snap)[2].size
+    frames = [view.frame(snapshots.read(p)) for p in paths]
+    cam, vmax = view.camera(frames), view.gamma_limit(frames)
+    res = {"points": n_pts, "segments": n_seg, "t_field": t_field, "t_fig": t_fig,
+           "rows": snap["wake_lines"].shape[1], "frames": len(frames)}
+    try:
+        gg = render.GGUI((1280, 720), max(len(x.wing) for x in frames),
+                         max(len(x.wake) for x in frames))
+        bar = render.colourbar(vmax, 720)
+        gg.draw(frames[0], cam, vmax, bar)                      # compile
+        t0 = time.perf_counter()
+        for x in frames:
+            gg.draw(x, cam, vmax, bar)
+        res["ggui_fps"] = len(frames) / (time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        render.video(paths, out / "wake.mp4", 30, (1280, 720))
+        res["video_fps"] = len(frames) / (time.perf_counter() - t0)
+    except render.Unavailable as exc:
+        res["ggui"] = str(exc)
+    from taichi_flap import render_mpl
+
+    t0 = time.perf_counter()
+    for x in frames[:3]:
+        render_mpl.draw(x, cam, vmax, (1280, 720))
+    res["mpl_fps"] = 3 / (time.perf_counter() - t0)
+    return res
+
+
+def print_pictures(r):
+    rule(f"3. Pictures: the tethered butterfly's snapshot ({r['rows']} wake rows, "
+         f"{r['segments']} segments, images included in the sum)")
+    evals = 2 * r["points"] * r["segments"]
+    print(f"Fig. 6 field, 7 slices y = -0.12..0 m at 0.004 m: {r['points']} points, "
+          f"{evals:.3g} BS evals: {r['t_field']:.3f} s ({fmt_rate(evals / r['t_field'])} "
+          f"evals/s, compile excluded); the figure {r['t_fig']:.2f} s")
+    if "ggui" in r:
+        print(f"GGUI render: {r['ggui']}")
+    else:
+        print(f"GGUI offscreen 1280x720, {r['frames']} frames: {r['ggui_fps']:.1f} frames/s "
+              f"rendered; the whole video (render + MP4 encoding + reading the snapshots): "
+              f"{r['video_fps']:.1f} frames/s")
+    print(f"Matplotlib fallback 1280x720: {r['mpl_fps']:.2f} frames/s")
+
+
 # ---------------------------------------------------------------------- main
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -456,6 +533,8 @@ def main(argv=None):
     bs = bench_biot_savart(n, m, repeats, np_repeats, sym_check)
     steps = [bench_step(True, rows, n_timed), bench_step(False, rows, n_timed)]
     print_steps(steps)
+    pics = bench_pictures(10 if args.quick else 20)
+    print_pictures(pics)
 
     fr, pr = steps
     rule("Summary")
@@ -476,6 +555,11 @@ def main(argv=None):
          f"{fr['step']:.4f} s/step (evaluate {fr['eval']:.4f}, advance {fr['adv']:.4f})"),
         (f"AR 8 prescribed wake, {rows} rows",
          f"{pr['step']:.4f} s/step (evaluate {pr['eval']:.4f}, advance {pr['adv']:.4f})"),
+        ("Fig. 6 field (paper's density)",
+         f"{pics['t_field']:.3f} s for {pics['points']} points (figure {pics['t_fig']:.2f} s)"),
+        ("GGUI render 1280x720",
+         pics.get("ggui") or f"{pics['ggui_fps']:.1f} frames/s (video with encoding "
+                             f"{pics['video_fps']:.1f}); Matplotlib {pics['mpl_fps']:.2f}"),
         ("total wall time", f"{time.perf_counter() - t_start:.1f} s"),
     ]
     for label, text in lines:
