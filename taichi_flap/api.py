@@ -100,7 +100,7 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
                               f"{exc.strerror or exc}") from None
     from . import runtime
 
-    runtime.ensure(arch or sc.arch, quiet=quiet)
+    used = runtime.ensure(arch or sc.arch, quiet=quiet)
     try:
         recorder = _recorder(sc, out)
     except OSError as exc:                      # an old run's pictures that cannot go
@@ -116,6 +116,10 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
 
         r = flight.run(sc, progress=progress, recorder=recorder)
         columns = tuple(r.columns)
+    # what ran, not only what was asked: a GPU request falls back to the CPU where there is
+    # none, and a process keeps the backend of its first run
+    r.summary["backend"] = {"requested": arch or sc.arch, "used": used,
+                            "cpu_threads": runtime.threads()}
     if out is not None:
         try:
             from . import output

@@ -19,6 +19,7 @@ os.environ.setdefault("TI_LOG_LEVEL", "warn")
 import taichi as ti  # noqa: E402
 
 _ARCH: str | None = None
+_THREADS: int | None = None     # Taichi's CPU threads, as initialised
 
 
 def ensure(arch: str = "cpu", quiet: bool = False) -> str:
@@ -49,7 +50,9 @@ def ensure(arch: str = "cpu", quiet: bool = False) -> str:
         if not quiet:
             print("taichi_flap: no GPU backend (CUDA or Vulkan) available; running on the CPU",
                   file=sys.stderr)
-    _init(arch=ti.cpu, cpu_max_num_threads=cpu_threads(quiet), **common)
+    global _THREADS
+    _THREADS = cpu_threads(quiet)
+    _init(arch=ti.cpu, cpu_max_num_threads=_THREADS, **common)
     _ARCH = "cpu"
     return _ARCH
 
@@ -94,3 +97,8 @@ def _init(**kw):
 def backend() -> str | None:
     """The backend chosen by :func:`ensure`, or None before it was called."""
     return _ARCH
+
+
+def threads() -> int | None:
+    """Taichi's CPU threads as :func:`ensure` set them (None on a GPU or before it)."""
+    return _THREADS if _ARCH == "cpu" else None

@@ -71,3 +71,18 @@ def test_thread_count_comes_from_the_environment(monkeypatch, capsys, value, exp
     assert n == (expected or os.cpu_count() or 1)
     err = capsys.readouterr().err
     assert ("ignoring" in err) == (value.strip() not in ("",) and expected is None)
+
+
+def test_the_summary_records_the_backend_used_not_only_the_one_asked_for():
+    """A process keeps the backend of its first run (Taichi initialises once): asking for a
+    GPU afterwards runs on that backend, and the summary says which ran."""
+    from taichi_flap import api, runtime
+
+    first = api.run("scenes/validation/steady_ar4.yaml", {"time": {"duration": 0.25}})
+    used = runtime.backend()
+    r = api.run("scenes/validation/steady_ar4.yaml", {"time": {"duration": 0.25}}, arch="gpu")
+    assert r.summary["backend"] == {"requested": "gpu", "used": used,
+                                    "cpu_threads": runtime.threads()}
+    assert first.summary["backend"]["requested"] == "cpu"
+    if used == "cpu":
+        assert r.summary["backend"]["cpu_threads"] >= 1

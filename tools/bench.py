@@ -55,6 +55,11 @@ What it measures
    the snapshots rendered offscreen by GGUI at 1280 x 720 (target >= 10 frames/s on the
    CPU), the whole video with its MP4 encoding, and the Matplotlib fallback.
 
+4. The wing model's flapping case (scenes/validation/flap_free_wake.yaml): its run loop's
+   wall time, best and median of repeats, and the first run's excess over the best (the
+   kernels it alone compiles; sections 1-3 compiled the shared ones, so a fresh process
+   compiles more: run it alone with python -m taichi_flap run to see that).
+
 The machine the numbers come from is printed at the top. On a shared machine timings vary
 from run to run, by up to a factor of two while something else runs; compare numbers from
 the same run (the ratios) rather than across runs, and rerun when a number looks off.
@@ -64,6 +69,7 @@ import argparse
 import math
 import os
 import platform
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -510,6 +516,27 @@ def print_pictures(r):
     print(f"Matplotlib fallback 1280x720: {r['mpl_fps']:.2f} frames/s")
 
 
+# ---------------------------------------------------------------------- 4. a flapping wing
+def bench_flapping(repeats):
+    """The wing model's flapping case (scenes/validation/flap_free_wake.yaml, AR 4, 4 x 8
+    panels a semispan, a free wake rolled up every step, 121 steps): its loop's wall time in
+    this process, where the kernels are compiled already (sections 1-3 compiled most of
+    them; the first of the repeats compiles the rest), so the compile time is the first
+    run's excess over the best of the rest."""
+    from taichi_flap import api
+
+    flap = ROOT / "scenes" / "validation" / "flap_free_wake.yaml"
+    times = [api.run(flap).summary["wall_time_s"] for _ in range(repeats + 1)]
+    return {"first": times[0], "best": min(times[1:]), "median": statistics.median(times[1:]),
+            "compile": times[0] - min(times[1:])}
+
+
+def print_flapping(r):
+    rule("4. The wing model's flapping case (scenes/validation/flap_free_wake.yaml, 121 steps)")
+    print(f"run, compiled: {r['best']:.3f} s (best), {r['median']:.3f} s (median); the first "
+          f"run {r['first']:.3f} s, so about {r['compile']:.2f} s of it compiling")
+
+
 # ---------------------------------------------------------------------- main
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -535,6 +562,8 @@ def main(argv=None):
     print_steps(steps)
     pics = bench_pictures(10 if args.quick else 20)
     print_pictures(pics)
+    flap = bench_flapping(2 if args.quick else 4)
+    print_flapping(flap)
 
     fr, pr = steps
     rule("Summary")
@@ -560,6 +589,8 @@ def main(argv=None):
         ("GGUI render 1280x720",
          pics.get("ggui") or f"{pics['ggui_fps']:.1f} frames/s (video with encoding "
                              f"{pics['video_fps']:.1f}); Matplotlib {pics['mpl_fps']:.2f}"),
+        ("flapping wing, 121 steps",
+         f"{flap['best']:.3f} s compiled (first run {flap['first']:.3f} s)"),
         ("total wall time", f"{time.perf_counter() - t_start:.1f} s"),
     ]
     for label, text in lines:
