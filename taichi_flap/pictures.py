@@ -47,10 +47,10 @@ def video_frames(run_dir, every: float | None) -> list[Path]:
 
 def after_run(outdir, opts: OutputOptions) -> list[str]:
     """The fields at opts.field.times and the video of opts.video in a run's folder. What
-    cannot be made is one line on stderr each (even for a quiet run: they are warnings) and in the
-    list returned, not an error: a machine without a Vulkan device gets no video (``render
-    --matplotlib`` makes it there), a field that would have too many points is skipped, and
-    so are the times after a run that stopped early."""
+    cannot be made is one line on stderr each (even for a quiet run: they are warnings) and
+    in the list returned, not an error: a machine without a Vulkan device gets no video
+    (``render --matplotlib`` makes it there), a field that would have too many points is
+    skipped, and so are the times after a run that stopped early."""
     outdir = Path(outdir)
     notes = []
     if opts.field is not None:
