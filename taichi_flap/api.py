@@ -120,6 +120,8 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     # none, and a process keeps the backend of its first run
     r.summary["backend"] = {"requested": arch or sc.arch, "used": used,
                             "cpu_threads": runtime.threads()}
+    if recorder is not None:
+        recorder.finish()
     if out is not None:
         try:
             from . import output

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .output import atomic_write
+from .output import atomic_write, write_npz
 from .output_options import FieldSpec
 
 MAX_POINTS = 2_000_000
@@ -166,9 +166,7 @@ def write(folder, field: dict) -> tuple:
 
     folder = Path(folder)
     name = stem(field["t"])
-    buf = io.BytesIO()
-    np.savez(buf, **{k: np.asarray(v) for k, v in field.items()})
-    atomic_write(folder / f"{name}.npz", buf.getvalue())
+    write_npz(folder / f"{name}.npz", field)
     p, v = field["points"].reshape(3, -1), field["velocity"].reshape(3, -1)
     s = np.repeat(np.arange(field["points"].shape[1]), p.shape[1] // field["points"].shape[1])
     text = io.StringIO()

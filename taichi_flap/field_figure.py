@@ -5,7 +5,6 @@ Matplotlib, offscreen; reads the arrays of taichi_flap.field and a snapshot, kno
 of Taichi."""
 from __future__ import annotations
 
-import io
 import math
 
 import matplotlib
@@ -16,7 +15,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import PathPatch  # noqa: E402
 from matplotlib.path import Path  # noqa: E402
 
-from .output import atomic_write  # noqa: E402
+from .plots import save_png  # noqa: E402
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
 
@@ -128,8 +127,5 @@ def draw(field: dict, snap: dict, path, title: str | None = None) -> int:
                            f" {d.size} slices {names[c]} = {d[0]:.3g} .. {d[-1]:.3g} m (like "
                            "Fig. 6)"), fontsize=9)
     n = int(P[0].size)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, metadata={"arrows": str(n)})
-    plt.close(fig)
-    atomic_write(path, buf.getvalue())
+    save_png(fig, path, {"arrows": str(n)})
     return n

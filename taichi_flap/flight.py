@@ -205,15 +205,12 @@ class Coupled:
 
     def commit(self):
         """Commit the kept evaluation (a snapshot of it first when the recorder wants one)."""
-        if self.vl is not None:
-            rec, k = self.recorder, self.steps - self.n_warm
-            snap = rec is not None and rec.wants(k)
-            if snap:
-                rec.before(k, self.vl, self.pending, self.last["X"],
-                           body_ellipsoids(self.sc, self.last["P"], self.last["q"]))
+        if self.vl is not None and self.recorder is not None:
+            last = self.last
+            self.recorder.commit(self.steps - self.n_warm, self.vl, self.pending, last["X"],
+                                 lambda: body_ellipsoids(self.sc, last["P"], last["q"]))
+        elif self.vl is not None:
             self.vl.advance(self.pending)
-            if snap:
-                rec.after(self.vl)
         self.steps += 1
 
 

@@ -31,6 +31,13 @@ def atomic_write(path, data: str | bytes) -> None:
         raise
 
 
+def write_npz(path, arrays: dict) -> None:
+    """An uncompressed .npz of ``arrays`` (name -> array-like), atomically."""
+    buf = io.BytesIO()
+    np.savez(buf, **{k: np.asarray(v) for k, v in arrays.items()})
+    atomic_write(path, buf.getvalue())
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)

@@ -7,6 +7,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from . import snapshots
 from .output_options import FieldSpec, OutputOptions
 
@@ -37,12 +39,14 @@ def video_frames(run_dir, every: float | None) -> list[Path]:
     snaps = snapshots.listing(run_dir)
     if every is None or not snaps:
         return [p for _, p in snaps]
-    chosen = []
-    for t in snapshots.times_every(every, snaps[-1][0] + 1e-12):
-        k = min(range(len(snaps)), key=lambda i: abs(snaps[i][0] - t))
-        if not chosen or chosen[-1] != snaps[k][1]:
-            chosen.append(snaps[k][1])
-    return chosen
+    ts = np.array([t for t, _ in snaps])
+    want = np.array(snapshots.times_every(every, ts[-1] + 1e-12))
+    # the nearest snapshot to each wanted time: the closer of its two neighbours in ts
+    k = np.clip(np.searchsorted(ts, want), 1, len(ts) - 1) if len(ts) > 1 else \
+        np.zeros(want.size, int)
+    if len(ts) > 1:
+        k -= (want - ts[k - 1]) <= (ts[k] - want)
+    return [snaps[i][1] for i in dict.fromkeys(k.tolist())]
 
 
 def after_run(outdir, opts: OutputOptions) -> list[str]:

@@ -17,9 +17,10 @@ from . import multibody as mb  # noqa: E402
 from .output import atomic_write  # noqa: E402
 
 
-def _save(fig, path):
+def save_png(fig, path, metadata: dict | None = None):
+    """The figure as a PNG at path, atomically (110 dpi; metadata: PNG text chunks), closed."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
+    fig.savefig(buf, format="png", dpi=110, metadata=metadata)
     plt.close(fig)
     atomic_write(path, buf.getvalue())
 
@@ -48,7 +49,7 @@ def write_flight_figures(outdir, run) -> None:
             a.legend(fontsize=8)
         ax[-1].set_xlabel("t, s")
         fig.suptitle(f"{sc.name}: tethered, U = {sc.speed} m/s (like Fig. 5)")
-        _save(fig, outdir / "tethered.png")
+        save_png(fig, outdir / "tethered.png")
         return
     fig, (ax, ax_th) = plt.subplots(2, 1, figsize=(8.0, 6.4),
                                     gridspec_kw={"height_ratios": [2.0, 1.0]})
@@ -75,7 +76,7 @@ def write_flight_figures(outdir, run) -> None:
     ax.set_ylabel("z, m")
     ax.set_title(f"{sc.name}: free flight, side view (like Figs. 7-8); "
                  f"body blue, wing span red, root chord dotted")
-    _save(fig, outdir / "free_flight.png")
+    save_png(fig, outdir / "free_flight.png")
 
 
 def write_comparison(path, runs) -> None:
@@ -108,4 +109,4 @@ def write_comparison(path, runs) -> None:
         a.set_xlabel("t, s")
     fig.suptitle("thorax path, pitch, pitch acceleration and feathering (like Fig. 15)")
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)

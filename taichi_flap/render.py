@@ -341,18 +341,3 @@ def video(paths, out_path, fps: int = 30, size=(1280, 720), png_dir=None,
         if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
     return len(frames)
-
-
-def still(path, out_png, size=(1280, 720), backend: str = "ggui") -> None:
-    """One snapshot's picture as a PNG (for the README)."""
-    f = view.frame(snapshots.read(path))
-    cam, vmax = view.camera([f]), view.gamma_limit([f])
-    if backend == "ggui":
-        r = GGUI(size, len(f.wing), len(f.wake))
-        rgb = r.draw(f, cam, vmax, colourbar(vmax, size[1]))
-    else:
-        from . import render_mpl
-
-        rgb = render_mpl.draw(f, cam, vmax, size)
-    atomic_write(out_png, png_bytes(rgb))
-

@@ -555,8 +555,7 @@ def _output(r: _Reader, data: dict, t_end: float, dt: float) -> OutputOptions:
         plane = r.choice(f, "output.field.plane", PLANES, default="xz")
         a, b = ("xyz".index(c) for c in plane)
         normal = "xyz"[3 - a - b]
-        for c in "xyz":
-            _range(r, f, f"output.field.{c}")
+        ranges = {c: _range(r, f, f"output.field.{c}") for c in "xyz"}
         slices = r.num(f, "output.field.slices", default=7, lo=1, hi=1000, integer=True)
         spacing = (r.num(f, "output.field.spacing", lo=0.0, lo_open=True, hi=1e3)
                    if "spacing" in f else None)
@@ -564,10 +563,8 @@ def _output(r: _Reader, data: dict, t_end: float, dt: float) -> OutputOptions:
         if not ftimes and not times:
             r.fail("output.field", "expected times (a list of s), or output.snapshots to draw "
                                    "the field at")
-        field = FieldSpec(plane=plane, depth=_range(r, f, f"output.field.{normal}"),
-                          slices=slices, spacing=spacing,
-                          extent=(_range(r, f, f"output.field.{plane[0]}"),
-                                  _range(r, f, f"output.field.{plane[1]}")),
+        field = FieldSpec(plane=plane, depth=ranges[normal], slices=slices, spacing=spacing,
+                          extent=(ranges[plane[0]], ranges[plane[1]]),
                           times=ftimes or tuple(times))
         times += list(field.times)
     video = None

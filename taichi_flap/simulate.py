@@ -72,12 +72,10 @@ def run_wing(scene: WingScene, progress=None, recorder=None) -> WingRun:
         X, Xd = m.place(X_W, t)
         try:
             res = vl.evaluate(X, Xd)
-            snap = recorder is not None and recorder.wants(n)
-            if snap:
-                recorder.before(n, vl, res, X, snapshots.no_body())
-            vl.advance(res)
-            if snap:
-                recorder.after(vl)
+            if recorder is not None:
+                recorder.commit(n, vl, res, X, snapshots.no_body)
+            else:
+                vl.advance(res)
         except NumericalError as exc:
             error = str(exc)
             break

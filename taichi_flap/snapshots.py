@@ -40,14 +40,13 @@ q                   (7,) or (0,)           the butterfly's coordinates (multibod
 """
 from __future__ import annotations
 
-import io
 import math
 import zipfile
 from pathlib import Path
 
 import numpy as np
 
-from .output import atomic_write
+from .output import write_npz
 
 FOLDER = "snapshots"
 SCALARS = ("t", "step", "dt", "name", "model", "symmetric")
@@ -71,11 +70,11 @@ def times_every(every: float, t_end: float) -> list[float]:
 
 
 class Recorder:
-    """Takes the snapshots of one run into ``outdir/snapshots/`` (and ``.vtp`` files with the
-    ``snapshots.pvd`` collection when ``vtk``).
+    """Takes the snapshots of one run into ``outdir/snapshots/`` (and ``.vtp`` files when
+    ``vtk``, with the ``snapshots.pvd`` collection that ``finish`` writes).
 
-    The time loop calls ``wants(step)``; when true, ``before(step, lattice, result, wing,
-    body)`` just before it commits the step and ``after(lattice)`` just after."""
+    The time loop commits every step through ``commit``, which takes the snapshot of a
+    wanted step around the lattice's ``advance``."""
 
     def __init__(self, outdir, steps: dict[int, float], dt: float, meta: dict, vtk: bool):
         self.folder = Path(outdir) / FOLDER
@@ -92,31 +91,43 @@ class Recorder:
     def wants(self, step: int) -> bool:
         return step in self.steps
 
-    def before(self, step: int, lattice, result, wing: np.ndarray, body: dict) -> None:
+    def commit(self, step: int, lattice, result, wing: np.ndarray, body) -> None:
+        """lattice.advance(result) for the recorded step ``step``; when it is wanted, the
+        snapshot of the lattice just before (with the wing's panel vertices ``wing`` and the
+        body keys that ``body()`` gives) and of the velocities the advance moved the wake
+        with. A file that cannot be written stops the snapshots, not the run: ``error``
+        keeps the OSError for the caller to report after the run's own outputs."""
+        if step not in self.steps:
+            lattice.advance(result)
+            return
         snap = lattice.lattice_state(result)
         snap.update(t=self.steps[step], step=step, dt=self.dt, wing=np.array(wing, float),
-                    **self.meta, **body)
-        self._pending = snap
-
-    def after(self, lattice) -> None:
-        """Complete the snapshot and write it. A file that cannot be written stops the
-        snapshots, not the run: ``error`` keeps the OSError for the caller to report after
-        the run's own outputs are written."""
-        snap, self._pending = self._pending, None
-        snap["wake_velocity"] = lattice.moved_velocity(snap["wake_lines"].shape[1])
-        index = len(self.taken)
+                    **self.meta, **body())
+        n_before = snap["wake_lines"].shape[1]
+        lattice.advance(result)
+        snap["wake_velocity"] = lattice.moved_velocity(n_before)
+        stem = f"{len(self.taken):04d}"
         try:
-            write(self.folder / f"{index:04d}.npz", snap)
+            write(self.folder / f"{stem}.npz", snap)
             if self.vtk:
                 from . import vtk_files
 
-                vtk_files.write_snapshot(self.folder / f"{index:04d}.vtp", snap)
-            self.taken.append((float(snap["t"]), f"{index:04d}"))
-            if self.vtk:
-                vtk_files.write_collection(self.folder.parent / "snapshots.pvd",
-                                           [(t, f"{FOLDER}/{s}.vtp") for t, s in self.taken])
+                vtk_files.write_snapshot(self.folder / f"{stem}.vtp", snap)
+            self.taken.append((float(snap["t"]), stem))
         except OSError as exc:
             self.error, self.steps = exc, {}
+
+    def finish(self) -> None:
+        """The ParaView collection of the snapshots taken (with ``vtk``): written once, at
+        the end of the run (a run stopped by a numerical failure included)."""
+        if self.vtk and self.taken and self.error is None:
+            from . import vtk_files
+
+            try:
+                vtk_files.write_collection(self.folder.parent / "snapshots.pvd",
+                                           [(t, f"{FOLDER}/{s}.vtp") for t, s in self.taken])
+            except OSError as exc:
+                self.error = exc
 
 
 def no_body() -> dict:
@@ -127,9 +138,7 @@ def no_body() -> dict:
 
 def write(path, snap: dict) -> None:
     """One snapshot as an uncompressed .npz, atomically."""
-    buf = io.BytesIO()
-    np.savez(buf, **{k: np.asarray(v) for k, v in snap.items()})
-    atomic_write(path, buf.getvalue())
+    write_npz(path, snap)
 
 
 KEYS = ("t", "step", "dt", "name", "model", "wing", "ring", "ring_velocity", "gamma",

@@ -26,8 +26,7 @@ def run_dir(tmp_path_factory):
 def test_a_run_with_a_video_block_writes_its_mp4(run_dir):
     import imageio.v3 as iio
 
-    frames = \
-        iio.imread(run_dir / "wake.mp4", index=None)
+    frames = iio.imread(run_dir / "wake.mp4", index=None)
     assert frames.shape == (4, 240, 320, 3)
     assert not list(run_dir.glob(".wake.mp4.*"))       # no temporary file left
 
@@ -112,3 +111,17 @@ def test_colour_bar_and_paste():
     small = np.full((20, 30, 3), 255, np.uint8)
     render.paste(small, bar, -bar.shape[1] + 10, -5)     # only its bottom-right corner lands
     assert np.all(small[:, 10:] == 255)
+
+
+def test_video_frames_are_the_snapshots_nearest_to_every_interval(tmp_path):
+    from taichi_flap import pictures
+
+    (tmp_path / "snapshots").mkdir()
+    times = [0.0, 0.01, 0.02, 0.035, 0.04]
+    for k, t in enumerate(times):
+        np.savez(tmp_path / "snapshots" / f"{k:04d}.npz", t=t)
+    got = [int(p.stem) for p in pictures.video_frames(tmp_path, 0.02)]
+    assert got == [0, 2, 4]                  # 0, 0.02, 0.04: each its own nearest
+    got = [int(p.stem) for p in pictures.video_frames(tmp_path, 0.016)]
+    assert got == [0, 2, 3]                  # 0, 0.016 -> 0.02, 0.032 -> 0.035
+    assert len(pictures.video_frames(tmp_path, None)) == 5
