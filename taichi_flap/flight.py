@@ -143,15 +143,16 @@ class Coupled:
         left wing's panel vertices X (3, nc+1, ns+1) in I, m."""
         if self.vl is None:
             return np.zeros(mb.NQ), None, None
-        d = (P.R_W @ self.X_W.reshape(3, -1)).reshape(self.X_W.shape)   # from the joint
-        X = P.p_W[:, None, None] + d
-        v_o = mb.point_jacobian(P, "W", P.p_W) @ qd
-        w = mb.angular_jacobian(P, "W") @ qd
-        Xd = v_o[:, None, None] + np.stack([w[1] * d[2] - w[2] * d[1], w[2] * d[0] - w[0] * d[2],
-                                            w[0] * d[1] - w[1] * d[0]])   # v_o + w x d
-        if np.min(X[1]) < 0.0:
+        v_o = mb.point_jacobian(P, "W", P.p_W).dot(qd)
+        wx, wy, wz = mb.angular_jacobian(P, "W").dot(qd).tolist()
+        d = P.R_W.dot(self.X_W.reshape(3, -1))                         # from the joint
+        w_cross = np.array([[0.0, -wz, wy], [wz, 0.0, -wx], [-wy, wx, 0.0]])
+        X = (d + P.p_W[:, None]).reshape(self.X_W.shape)
+        Xd = (w_cross.dot(d) + v_o[:, None]).reshape(self.X_W.shape)    # v_o + w x d
+        y_min = float(X[1].min())
+        if y_min < 0.0:
             raise NumericalError(self.steps, t, "the wing crosses the symmetry plane y = 0 "
-                                 f"(y = {np.min(X[1]):.3g} m): reduce lead-lag or feathering")
+                                 f"(y = {y_min:.3g} m): reduce lead-lag or feathering")
         loads = self.vl.evaluate(X, Xd)
         # both wings: the right one adds the same generalised force in planar coordinates
         return 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
@@ -192,7 +193,7 @@ class Coupled:
             parts = (ff, spring, damper)
             tau_free[mb.TH] = 2.0 * (ff + spring + damper)
         qdd, tau = mb.solve_partitioned(M, h_nograv + h_grav - tau_air, free, qdd_p, tau_free)
-        if not np.all(np.isfinite(qdd)):
+        if not np.isfinite(qdd).all():
             raise NumericalError(self.steps, t, "non-finite acceleration")
         if keep:
             self.pending = loads
@@ -229,9 +230,9 @@ def body_ellipsoids(sc: ButterflyScene, P, q) -> dict:
 def sensor(last) -> tuple[np.ndarray, np.ndarray]:
     """(L, D, M) total and aerodynamic, from the stored evaluation at the recorded time."""
     qdd, M, hi, ta = last["qdd"], last["M"], last["h_inertial"], last["tau_air"]
-    S = ta[:3] - (M[:3] @ qdd + hi[:3])
-    to_ldm = lambda v: np.array([v[mb.Z], -v[mb.X], v[mb.TH_T]])
-    return to_ldm(S), to_ldm(ta[:3])
+    S = (ta[:3] - (M[:3] @ qdd + hi[:3])).tolist()
+    A = ta[:3].tolist()
+    return np.array([S[mb.Z], -S[mb.X], S[mb.TH_T]]), np.array([A[mb.Z], -A[mb.X], A[mb.TH_T]])
 
 
 def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
@@ -386,14 +387,15 @@ def record_row(sc: ButterflyScene, step: int, t: float, last: dict) -> list:
     P_joints = float(tau[joints] @ qd[joints])
     P_air = float(last["tau_air"] @ qd)
     E = 0.5 * float(qd @ last["M"] @ qd) + mb.potential(sc.model, last["P"])
-    row = [step, t, *q[:3], *qd[:3], *q[3:], last["desired"][0], 0.5 * tau[mb.TH],
-           P_joints, P_air, E]
+    ql, qd_th = q.tolist(), float(qd[mb.TH])          # Python floats: no NumPy scalars
+    row = [step, t, *ql[:3], *qd[:3].tolist(), *ql[3:], float(last["desired"][0]),
+           0.5 * float(tau[mb.TH]), P_joints, P_air, E]
     if sc.mode == "tethered":
         ldm, ldm_air = sensor(last)
-        row += [*ldm, *ldm_air]
+        row += ldm.tolist() + ldm_air.tolist()
     if sc.torsion is not None:
         parts = last["parts"] or (0.0, 0.0, 0.0)
-        row += [*parts, *(2.0 * p * qd[mb.TH] for p in parts)]
+        row += [*parts, *(2.0 * p * qd_th for p in parts)]
     return row
 
 

@@ -5,6 +5,7 @@ and second derivatives. Angles in rad here; the scene gives them in degrees.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,36 +34,50 @@ class Fourier:
                 float(-(kw * kw) @ (a * c + b * s)))
 
     def extremes(self, n: int = 2000) -> tuple[float, float]:
-        """(min, max) over a period, rad."""
-        v = [self(t)[0] for t in np.linspace(0.0, self.period, n, endpoint=False)]
-        return min(v), max(v)
+        """(min, max) over a period, rad, from n samples (all at once: one call a sample
+        cost a summary a tenth of a second)."""
+        t = np.linspace(0.0, self.period, n, endpoint=False)
+        v = Stacked([self]).angles(t)[0]
+        return float(v.min()), float(v.max())
 
 
 class Stacked:
-    """Several Fourier series of one period evaluated together: one cos/sin of the harmonics
-    per call instead of one per joint (a butterfly step evaluates four joints twice)."""
+    """Several Fourier series of one period evaluated together (a butterfly step evaluates
+    four joints twice): the angles, rates and accelerations are one product of a constant
+    matrix H (3n, 2K) with the harmonics' [cos(k w t), sin(k w t)] (2K,)."""
 
     def __init__(self, series):
         series = list(series)
         self.period = series[0].period
         if any(f.period != self.period for f in series):
             raise ValueError("stacked series need one period")
+        n = len(series)
         K = max(max(len(f.cos), len(f.sin)) for f in series)
         self.mean = np.array([f.mean for f in series])
-        self.a = np.zeros((len(series), K))
-        self.b = np.zeros((len(series), K))
-        for n, f in enumerate(series):
-            self.a[n, :len(f.cos)] = f.cos
-            self.b[n, :len(f.sin)] = f.sin
+        self.a = np.zeros((n, K))
+        self.b = np.zeros((n, K))
+        for i, f in enumerate(series):
+            self.a[i, :len(f.cos)] = f.cos
+            self.b[i, :len(f.sin)] = f.sin
         self.kw = np.arange(1, K + 1) * (2.0 * np.pi / self.period)
+        self._kw = self.kw.tolist()
+        a, b, kw = self.a, self.b, self.kw
+        # d/dt (a cos + b sin) = kw (b cos - a sin); d2/dt2 = -kw^2 (a cos + b sin)
+        self.H = np.block([[a, b], [b * kw, -a * kw], [-a * kw * kw, -b * kw * kw]])
+        self._n = n
 
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(angles rad, rates rad/s, accelerations rad/s^2), each (n,), at t."""
-        ph = self.kw * t
-        c, s = np.cos(ph), np.sin(ph)
-        ac, bs = self.a * c, self.b * s
-        return (self.mean + (ac + bs).sum(axis=1), (self.b * c - self.a * s) @ self.kw,
-                -((ac + bs) @ (self.kw * self.kw)))
+        t = float(t)
+        ph = [w * t for w in self._kw]          # math on a few scalars: no NumPy call
+        v = self.H.dot(np.array([math.cos(p) for p in ph] + [math.sin(p) for p in ph]))
+        n = self._n
+        return self.mean + v[:n], v[n:2 * n], v[2 * n:]
+
+    def angles(self, t: np.ndarray) -> np.ndarray:
+        """The angles (n, len(t)) at the times t (m,), rad."""
+        ph = np.multiply.outer(self.kw, np.asarray(t, dtype=float))
+        return self.mean[:, None] + self.a @ np.cos(ph) + self.b @ np.sin(ph)
 
 
 def fit(fn, period: float, harmonics: int, n: int = 4096) -> Fourier:
