@@ -34,11 +34,20 @@ not a second segment load.
 """
 import taichi as ti
 
-from . import F64_1, F64_2, F64_3, settings
+from . import F64_1, F64_2, settings
 
 FOUR_PI_INV = 1.0 / (4.0 * 3.141592653589793)
-MAX_CHUNKS = 32          # segment chunks per point when there are few points
-FEW_POINTS = 1024        # below this many points the segments are chunked
+# The parallel loop of a sum runs over (point, chunk of segments) items. Taichi's CPU
+# backend hands its thread pool tasks of at least 512 items (measured here: a 124-point sum
+# in 372 items ran on one core whatever its loop_config, in 992 items on 1.5), so a sum at
+# fewer than PARALLEL_ITEMS points splits its segments into chunks of at least MIN_CHUNK,
+# at most MAX_CHUNKS, until the items reach PARALLEL_ITEMS: eight tasks for two cores, or
+# threads enough for a GPU
+PARALLEL_ITEMS = 4096
+MIN_CHUNK = 32
+MAX_CHUNKS = 32
+FEW_POINTS = PARALLEL_ITEMS      # below this many points the segments are chunked
+SCRATCH_SHAPE = (3, 2 * PARALLEL_ITEMS)   # the chunk sums (n_chunk * n_pts < 2 PARALLEL_ITEMS)
 
 
 @ti.func
@@ -114,11 +123,13 @@ def segment_sum(px, py, pz, pc2, seg_a: ti.template(), seg_b: ti.template(),
 
 @ti.func
 def chunk_count(n_pts, n_seg):
-    """How many chunks the segments of a sum at n_pts points are split into (see
-    velocity_at_points): 1 from FEW_POINTS points on, else up to MAX_CHUNKS of >= 256."""
+    """How many chunks the segments of a sum at n_pts points are split into (see the
+    constants above): 1 from FEW_POINTS points on, else enough for PARALLEL_ITEMS items, at
+    most MAX_CHUNKS of at least MIN_CHUNK segments."""
     n_chunk = 1
     if n_pts < FEW_POINTS:
-        n_chunk = ti.max(1, ti.min(FEW_POINTS // ti.max(n_pts, 1), n_seg // 256, MAX_CHUNKS))
+        want = (PARALLEL_ITEMS + ti.max(n_pts, 1) - 1) // ti.max(n_pts, 1)
+        n_chunk = ti.max(1, ti.min(want, n_seg // MIN_CHUNK, MAX_CHUNKS))
     return n_chunk
 
 
@@ -128,7 +139,7 @@ def velocity_task(t, pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.
                   n_chunk, symmetric, out: ti.template(), partial: ti.template()):
     """Task t < n_pts * n_chunk of the sum over segments s0..s1-1 (and images): point
     i = t % n_pts, chunk c = t // n_pts. One chunk writes out[:, i] (m/s); several write their
-    sums to partial[c, :, i] for reduce_chunks."""
+    sums to partial[:, t] for reduce_chunks."""
     per = (s1 - s0 + n_chunk - 1) // n_chunk
     i = t % n_pts
     c = t // n_pts
@@ -141,9 +152,9 @@ def velocity_task(t, pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.
         out[1, i] = sy * FOUR_PI_INV
         out[2, i] = sz * FOUR_PI_INV
     else:
-        partial[c, 0, i] = sx
-        partial[c, 1, i] = sy
-        partial[c, 2, i] = sz
+        partial[0, t] = sx
+        partial[1, t] = sy
+        partial[2, t] = sz
 
 
 @ti.func
@@ -156,7 +167,7 @@ def reduce_chunks(n_pts, n_chunk, partial: ti.template(), out: ti.template()):
             for k in ti.static(range(3)):
                 acc = 0.0
                 for c in range(n_chunk):
-                    acc += partial[c, k, i]
+                    acc += partial[k, c * n_pts + i]
                 out[k, i] = acc * FOUR_PI_INV
 
 
@@ -203,7 +214,7 @@ def velocity_at_points(
     n_seg: ti.i32,
     symmetric: ti.i32,
     out: F64_2,
-    partial: F64_3,
+    partial: F64_2,
 ):
     """out[:, i] = velocity at pts[:, i] induced by segments 0..n_seg-1 (and their images).
 
@@ -213,13 +224,10 @@ def velocity_at_points(
     out: (3, >= n_pts), m/s, overwritten. symmetric != 0 adds the image system in y = 0.
 
     The parallel loop runs over (point, chunk of segments) pairs: with few points (a wing's
-    collocation points) a loop over points alone gives a GPU, or a CPU with many cores, too
-    few items to spread, so below FEW_POINTS points the segments are split into up to
-    MAX_CHUNKS chunks. The chunk sums go to the scratch ``partial`` (MAX_CHUNKS, 3,
-    FEW_POINTS) and are added in a fixed order, so that results are the same bit for bit from
-    run to run. (On the 2-core development machine Taichi's CPU thread pool runs a wing-sized
-    sum, a few hundred items, on one worker whatever the chunking: CPU time / wall time 1.0
-    at 124 points; the second core joins from about a thousand items on.)
+    collocation points) a loop over points alone gives the thread pool, or a GPU, too few
+    items to spread, so below FEW_POINTS points the segments are split into chunks (the
+    constants above). The chunk sums go to the scratch ``partial`` (SCRATCH_SHAPE) and are
+    added in a fixed order, so that results are the same bit for bit from run to run.
     """
     velocity_loops(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, 0, n_seg, symmetric, out,
                    partial)

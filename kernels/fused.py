@@ -31,7 +31,7 @@ def before_solve(
     ring: F64_3, ring_d: F64_3, shed_line: F64_2, pts: F64_2, pts_d: F64_2, pt_c2: F64_1,
     normal: F64_2, area: F64_1, gamma_prev: F64_1, wake_lines: F64_3, wake_gamma: F64_2,
     line_c2: F64_1, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1,
-    W: F64_2, u: F64_2, partial: F64_3, A: F64_2, rhs: F64_1,
+    W: F64_2, u: F64_2, partial: F64_2, A: F64_2, rhs: F64_1,
 ):
     """Everything an evaluation needs before its solve.
 
@@ -106,7 +106,7 @@ def lattice_velocity(
     ring: F64_3, gamma: F64_1, shed_line: F64_2, wake_lines: F64_3, wake_gamma: F64_2,
     line_c2: F64_1, r0: ti.i32, r1: ti.i32, pts: F64_2, pt_c2: F64_1, n_pts: ti.i32,
     symmetric: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1, out: F64_2,
-    partial: F64_3,
+    partial: F64_2,
 ):
     """The segments of ring rows [r0, r1) (lattice.build_segments), then the velocity they and
     their images induce at pts[:, :n_pts] of cores pt_c2 (biot_savart.velocity_at_points)

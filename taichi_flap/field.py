@@ -67,7 +67,7 @@ def velocity(points, seg, symmetric: bool, point_c2=None) -> np.ndarray:
     out = np.zeros_like(pts)
     if pts.shape[1] == 0 or g.size == 0:
         return out
-    partial = np.zeros((biot_savart.MAX_CHUNKS, 3, biot_savart.FEW_POINTS))
+    partial = np.zeros(biot_savart.SCRATCH_SHAPE)
     c2_pt = (np.zeros(pts.shape[1]) if point_c2 is None
              else np.ascontiguousarray(np.broadcast_to(point_c2, pts.shape[1]), dtype=float))
     biot_savart.velocity_at_points(pts, c2_pt, pts.shape[1],

@@ -9,9 +9,9 @@ from taichi_flap import runtime
 
 runtime.ensure()
 
-from taichi_flap.kernels.biot_savart import FEW_POINTS, MAX_CHUNKS, velocity_at_points  # noqa: E402
+from taichi_flap.kernels.biot_savart import FEW_POINTS, SCRATCH_SHAPE, velocity_at_points  # noqa: E402
 
-SCRATCH = np.zeros((MAX_CHUNKS, 3, FEW_POINTS))  # the kernel's chunk sums
+SCRATCH = np.zeros(SCRATCH_SHAPE)  # the kernel's chunk sums
 
 TINY_CORE = 1e-20  # delta^2, m^2: effectively singular for all distances used here
 

@@ -8,9 +8,9 @@ from taichi_flap import runtime
 
 runtime.ensure()
 
-from taichi_flap.kernels.biot_savart import FEW_POINTS, MAX_CHUNKS, velocity_at_points  # noqa: E402
+from taichi_flap.kernels.biot_savart import SCRATCH_SHAPE, velocity_at_points  # noqa: E402
 
-SCRATCH = np.zeros((MAX_CHUNKS, 3, FEW_POINTS))  # the kernel's chunk sums
+SCRATCH = np.zeros(SCRATCH_SHAPE)  # the kernel's chunk sums
 from taichi_flap.kernels.lattice import build_segments, segment_count  # noqa: E402
 
 NC, NS, N_ROWS, CAP = 3, 4, 3, 5
