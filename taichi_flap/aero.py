@@ -53,6 +53,12 @@ one Euler interval. Nothing clamps a vertex to the mirror plane: with the images
 velocity normal to y = 0 vanishes there to round-off, and the integration keeps the half
 wake in y >= 0 by itself (tests/test_wake.py).
 
+The roll-up's sum costs wake points x segments, quadratic in the wake's size. From
+TREE_MIN_SEGMENTS segments on (``wake_method`` "auto"; "direct" and "tree" force one) it is
+done by the Barnes-Hut treecode of kernels/treecode.py, to a relative error of about 4e-5 at
+its opening angle 0.3 (tests/test_treecode.py); the wake's velocity at the wing's own points
+(a few hundred of them, linear in the wake) is always the direct sum.
+
 Cores (kernels/biot_savart.py, Rosenhead-Moore): the wing's own segments (the bound lattice)
 have the core ``bound_core``, a numerical parameter to keep well below the panels (the
 regularisation changes an influence at distance rho by about (r / rho)^2); a shed line has
@@ -72,13 +78,18 @@ import taichi as ti
 
 from . import runtime
 from .errors import NumericalError
-from .kernels import biot_savart, fused, lattice
+from .kernels import biot_savart, fused, lattice, treecode
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
 # Biot-Savart evaluations above which the wing's sum at its own midpoints (after the solve)
 # runs as a parallel loop: at one core's 3.4e8 evaluations/s, 2e5 take about 0.6 ms, ten
 # times a parallel dispatch on the CPU (kernels/fused.py); a butterfly wing asks 2e4
 PARALLEL_SELF_SUM = 200_000
+# segments of the whole lattice from which method "auto" rolls the wake up with the treecode:
+# tools/bench_tree.py measured the direct sum 0.84 x its time at 1e4 segments and 1.27 x at
+# 2e4 (a rolled-up sheet, targets at its vertices, theta 0.3; 5.8 x at 1e5)
+TREE_MIN_SEGMENTS = 20_000
+WAKE_METHODS = ("auto", "direct", "tree")
 # Squire's constant in the growth of a viscous vortex core, r^2 = r0^2 + 4 alpha delta nu t
 # (Squire 1965; alpha from the Lamb-Oseen vortex, whose peak velocity is at 1.12091 sqrt(4 nu t))
 SQUIRE_ALPHA = 1.25643
@@ -115,6 +126,8 @@ class AeroConfig:
     core_growth: float = 0.0      # d(r^2)/d(age) of a wake core, m^2/s (Squire: 4 alpha delta nu)
     rollup_every: int | None = None   # steps between roll-up evaluations (None: shed_every)
     normal_loads: bool = False    # the normal load model (kernels/loads.py)
+    wake_method: str = "auto"     # the roll-up's sum: WAKE_METHODS (module docstring)
+    tree_theta: float = treecode.THETA   # the treecode's opening angle
 
 
 @dataclass(frozen=True)
@@ -153,8 +166,11 @@ class VortexLattice:
         rollup = cfg.shed_every if cfg.rollup_every is None else int(cfg.rollup_every)
         if rollup < 1 or cfg.shed_every % rollup:
             raise ValueError(f"rollup_every ({rollup}) must divide shed_every ({cfg.shed_every})")
+        if cfg.wake_method not in WAKE_METHODS:
+            raise ValueError(f"wake_method must be one of {WAKE_METHODS}, got {cfg.wake_method!r}")
         self.cfg = cfg
         self.rollup_every = rollup
+        self.tree: treecode.SegmentTree | None = None     # made on the first tree sum
         nc, ns, cap = cfg.nc, cfg.ns, max(int(cfg.wake_rows), 1)
         self.nc, self.ns, self.cap = nc, ns, cap
         npan = nc * ns
@@ -191,7 +207,7 @@ class VortexLattice:
         self.seg_b = _taichi((3, nseg))
         self.seg_g = _taichi((nseg,))
         self.seg_c2 = _taichi((nseg,))
-        self.partial = _taichi((biot_savart.MAX_CHUNKS, 3, biot_savart.FEW_POINTS))
+        self.partial = _taichi(biot_savart.SCRATCH_SHAPE)
         # exchanged with NumPy: the linear system, and the wake (shifted at each shedding)
         self.A = np.zeros((npan, npan))
         self.rhs = np.zeros(npan)
@@ -239,11 +255,24 @@ class VortexLattice:
     def _lattice_velocity(self, res: AeroLoads, line_c2, pts, pt_c2, n_pts: int, out) -> None:
         """Velocity at pts[:, :n_pts] (own cores squared pt_c2) of the whole lattice of the
         wing state ``res`` and the current wake (lines' cores squared line_c2), with images:
-        one launch (the segments built into the segment table on the way)."""
-        fused.lattice_velocity(res.ring, res.gamma, res.shed_line, self.wake_lines,
-                               self.wake_gamma, line_c2, 0, self.nc + 1 + self.n_rows, pts,
-                               pt_c2, n_pts, self.sym, self.seg_a, self.seg_b, self.seg_g,
-                               self.seg_c2, out, self.partial)
+        one launch (the segments built into the segment table on the way), or the treecode
+        (module docstring) for a lattice of TREE_MIN_SEGMENTS segments or more."""
+        r1 = self.nc + 1 + self.n_rows
+        n_seg = lattice.segment_count(r1, self.ns)
+        method = self.cfg.wake_method
+        if method == "direct" or (method == "auto" and n_seg < TREE_MIN_SEGMENTS):
+            fused.lattice_velocity(res.ring, res.gamma, res.shed_line, self.wake_lines,
+                                   self.wake_gamma, line_c2, 0, r1, pts, pt_c2, n_pts, self.sym,
+                                   self.seg_a, self.seg_b, self.seg_g, self.seg_c2, out,
+                                   self.partial)
+            return
+        lattice.build_segments(res.ring, res.gamma, res.shed_line, self.wake_lines,
+                               self.wake_gamma, line_c2, 0, r1, self.seg_a, self.seg_b,
+                               self.seg_g, self.seg_c2)
+        if self.tree is None:
+            self.tree = treecode.SegmentTree(theta=self.cfg.tree_theta)
+        self.tree.velocity(pts, pt_c2, n_pts, self.seg_a, self.seg_b, self.seg_g, self.seg_c2,
+                           n_seg, self.sym, out)
 
     # ------------------------------------------------------------------ the two operations
     def evaluate(self, X, Xd) -> AeroLoads:

@@ -64,16 +64,20 @@ class VortexModel:
     bound_core: float
     rollup_every: int
     loads: str
+    method: str = "auto"          # the roll-up's sum: aero.WAKE_METHODS
+    tree_theta: float = 0.3       # the treecode's opening angle
 
     def summary(self) -> dict:
         return {"core_growth": self.growth, "squire_delta": self.squire_delta,
                 "core_growth_m2_per_s": self.core_growth, "bound_core": self.bound_core,
-                "rollup_every": self.rollup_every, "loads": self.loads}
+                "rollup_every": self.rollup_every, "loads": self.loads,
+                "wake_method": self.method, "tree_theta": self.tree_theta}
 
     def aero_options(self) -> dict:
         """The aero.AeroConfig keywords of this model."""
         return dict(bound_core=self.bound_core, core_growth=self.core_growth,
-                    rollup_every=self.rollup_every, normal_loads=self.loads == "normal")
+                    rollup_every=self.rollup_every, normal_loads=self.loads == "normal",
+                    wake_method=self.method, tree_theta=self.tree_theta)
 
 
 LOAD_MODELS = ("kutta_joukowski", "normal")
@@ -92,8 +96,13 @@ def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, c
     bound = r.num(wing_d, "wing.core_radius", default=1e-4 * chord, lo=0.0, lo_open=True)
     loads = r.choice(data, "loads", LOAD_MODELS, default=loads_default)
     rollup = shed_every if rollup_every is None else rollup_every
+    method = r.choice(wk, "wake.method", WAKE_METHODS, default="auto")
+    theta = r.num(wk, "wake.tree_theta", default=0.3, lo=0.0, hi=0.9)
     return VortexModel(growth, 4.0 * SQUIRE_ALPHA * delta * nu if growth == "squire" else 0.0,
-                       delta, bound, rollup, loads)
+                       delta, bound, rollup, loads, method, theta)
+
+
+WAKE_METHODS = ("auto", "direct", "tree")     # aero.WAKE_METHODS (scenes know nothing of Taichi)
 
 
 class _Reader:
@@ -334,7 +343,8 @@ def _parse_wing(data: dict, r: _Reader) -> WingScene:
         r.fail("wing.panels", f"expected at most {MAX_PANELS} panels, got {nc} x {ns}")
 
     wk = r.section(data, "wake", {"free", "shed_every", "rows", "periods", "core_radius",
-                                  "shed_offset", "core_growth", "squire_delta", "rollup_every"},
+                                  "shed_offset", "core_growth", "squire_delta", "rollup_every",
+                                  "method", "tree_theta"},
                    required=False)
     free = r.boolean(wk, "wake.free", True)
     shed_every = r.num(wk, "wake.shed_every", default=1, lo=1, integer=True)
@@ -457,7 +467,8 @@ def _parse_butterfly(data: dict, r: _Reader):
     if (periods + warm) * spp > MAX_STEPS:
         r.fail("time", f"expected at most {MAX_STEPS} steps in all")
     wk = r.section(data, "wake", {"shed_per_period", "periods", "core_radius", "shed_offset",
-                                  "core_growth", "squire_delta", "rollups_per_period"},
+                                  "core_growth", "squire_delta", "rollups_per_period",
+                                  "method", "tree_theta"},
                    required=False)
     shed = r.num(wk, "wake.shed_per_period", default=BUTTERFLY_SHED_PER_PERIOD, lo=1,
                  integer=True)

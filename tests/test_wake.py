@@ -352,3 +352,38 @@ def test_the_butterflys_shed_core_is_as_thick_as_the_trailing_edge_boundary_laye
     re_c = sc.speed * c / sc.viscosity
     assert 1.72 * c / np.sqrt(re_c) < sc.core_radius < 5.0 * c / np.sqrt(re_c)
     assert sc.vortex.bound_core < 0.01 * sc.planform.chord(sc.planform.semispan) / sc.nc
+
+
+def test_the_treecode_rolls_the_wake_up_as_the_direct_sum_does():
+    """wake.method: tree replaces the roll-up's direct sum by the Barnes-Hut treecode
+    (kernels/treecode.py): over a flapping run whose wake rolls up through its own starting
+    vortex, the loads and the wake's geometry stay within 1e-5 of the direct sum's at the
+    default opening angle 0.3 (the treecode's velocity error is about 4e-5 of the largest
+    velocity, and the loads feel it through the wake's positions only), and with theta = 0
+    (every cluster opened: the same sum in another order) to 1e-11. Catches a treecode that
+    drops the images, the cores or a part of the lattice (the wing, the nascent row)."""
+    wake = {"shed_every": 1, "core_radius": 0.02}
+    over = {"time": {"dt": 0.02, "duration": 0.6}, "wing": {**BASE["wing"],
+            "panels": {"chordwise": 4, "spanwise": 8}}}
+    runs = {}
+    for name, extra in (("direct", {"method": "direct"}), ("tree", {"method": "tree"}),
+                        ("tree0", {"method": "tree", "tree_theta": 0.0})):
+        sc = scene.parse({**BASE, **over, "wake": {**BASE["wake"], **wake, **extra}})
+        run = simulate.run_wing(sc)
+        assert run.error is None
+        runs[name] = run.table[:, 2:12]             # CL .. Mz (simulate.COLUMNS)
+    ref = runs["direct"]
+    scale = np.abs(ref).max(axis=0)
+    lift = scale > 0.0                                # CY, Fy, Mx, Mz vanish by symmetry
+    err = lambda k: float(np.max(np.abs(runs[k] - ref)[:, lift] / scale[lift]))
+    assert err("tree0") < 1e-11, err("tree0")
+    assert 0.0 < err("tree") < 1e-5, err("tree")
+
+
+@pytest.mark.parametrize("extra,key", [({"method": "fmm"}, "wake.method"),
+                                       ({"tree_theta": 1.5}, "wake.tree_theta"),
+                                       ({"tree_theta": -0.1}, "wake.tree_theta")])
+def test_a_bad_wake_method_names_its_key(extra, key):
+    from taichi_flap.errors import SceneError
+    with pytest.raises(SceneError, match=key.replace(".", r"\.")):
+        scene.parse({**BASE, "wake": {**BASE["wake"], **extra}})
