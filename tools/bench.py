@@ -4,6 +4,7 @@ Run from the repository root:
 
     python tools/bench.py            # full run, about 1 to 2 minutes on 2 cores
     python tools/bench.py --quick    # small sizes, about 40 s
+    python tools/bench.py --gpu      # the same on the GPU: compare with a CPU run
 
 What it measures
 ----------------
@@ -81,7 +82,9 @@ SCENE = ROOT / "scenes" / "validation" / "impulsive_ar8.yaml"
 
 from taichi_flap import runtime  # noqa: E402
 
-runtime.ensure()  # the only ti.init: CPU, float64, all cores
+# the only ti.init: float64, the CPU with all cores, or with --gpu CUDA (then Vulkan); the
+# header prints the backend that ran (a missing GPU falls back to the CPU with one line)
+runtime.ensure("gpu" if "--gpu" in sys.argv[1:] else "cpu")
 
 import taichi as ti  # noqa: E402
 
@@ -89,9 +92,9 @@ from taichi_flap import scene as scene_mod  # noqa: E402
 from taichi_flap import simulate  # noqa: E402
 from taichi_flap.kernels import lattice  # noqa: E402
 from taichi_flap.kernels.biot_savart import (  # noqa: E402
-    FEW_POINTS, FOUR_PI_INV, MAX_CHUNKS, segment_velocity, velocity_at_points)
+    FOUR_PI_INV, SCRATCH_SHAPE, segment_velocity, velocity_at_points)
 
-SCRATCH = np.zeros((MAX_CHUNKS, 3, FEW_POINTS))  # the kernel's chunk sums
+SCRATCH = np.zeros(SCRATCH_SHAPE)  # the kernel's chunk sums
 
 TARGET = 1.0e9  # evaluations/s on a 2-core machine (project brief)
 CORE_MIN, CORE_MAX = 0.002, 0.02   # core radii of the random segments and cored targets, m
@@ -541,6 +544,8 @@ def print_flapping(r):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="small sizes, about 20 s")
+    ap.add_argument("--gpu", action="store_true",
+                    help="run on the GPU (CUDA, then Vulkan); compare with a CPU run")
     args = ap.parse_args(argv)
     if args.quick:
         n = m = 2048

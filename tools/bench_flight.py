@@ -24,10 +24,11 @@ and after_solve: the kernels' own work and Taichi's handling of their arguments)
 LAPACK solves, the rest of VortexLattice.evaluate, the roll-up's launch
 (fused.lattice_velocity) and the rest of VortexLattice._rollup, the rest of
 VortexLattice.advance (shedding, the wake's convection), the multibody model and the rest
-(the flight loop, kinematics, recording). The target is <= 2 s a period on a 2-core
-machine; nothing here passes or fails.
+(the flight loop, kinematics, recording). The targets (issue 10, on the project's quiet
+2-core reference machine) are <= 0.3 s a period tethered and <= 0.6 s in free flight;
+nothing here passes or fails.
 
-    python tools/bench_flight.py [--quick] [--repeat N]     # --quick: 100 steps a period
+    python tools/bench_flight.py [--quick] [--repeat N] [--gpu]   # --quick: 100 steps a period
 """
 from __future__ import annotations
 
@@ -42,7 +43,7 @@ sys.path.insert(0, str(ROOT))
 
 from taichi_flap import runtime  # noqa: E402
 
-runtime.ensure()
+runtime.ensure("gpu" if "--gpu" in sys.argv[1:] else "cpu")   # --gpu: see tools/bench.py
 
 from taichi_flap import flight, scene  # noqa: E402
 
@@ -91,13 +92,16 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--gpu", action="store_true", help="run on the GPU (CUDA, then Vulkan)")
     args = ap.parse_args()
     spp = 100 if args.quick else 1000
     for name in ("tethered", "free_flight"):      # compile the kernels
         flight.run(load(name, 20, warmup=0))
     sc = load("tethered", spp)
-    print(f"butterfly, {describe(sc)};")
-    print(f"seconds per recorded period, {args.repeat} runs each (target <= 2):")
+    print(f"butterfly on {runtime.backend()} ({runtime.threads() or 'GPU'} threads), "
+          f"{describe(sc)};")
+    print(f"seconds per recorded period, {args.repeat} runs each (targets: tethered <= 0.3, "
+          f"free flight <= 0.6 on the reference machine):")
     res = {}
     for name, evals in (("tethered", 1), ("free_flight", 2)):
         ts = [recorded_period_seconds(load(name, spp)) for _ in range(args.repeat)]
