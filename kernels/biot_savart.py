@@ -39,15 +39,18 @@ from . import F64_1, F64_2, settings
 FOUR_PI_INV = 1.0 / (4.0 * 3.141592653589793)
 # The parallel loop of a sum runs over (point, chunk of segments) items. Taichi's CPU
 # backend hands its thread pool tasks of at least 512 items (measured here: a 124-point sum
-# in 372 items ran on one core whatever its loop_config, in 992 items on 1.5), so a sum at
-# fewer than PARALLEL_ITEMS points splits its segments into chunks of at least MIN_CHUNK,
-# at most MAX_CHUNKS, until the items reach PARALLEL_ITEMS: eight tasks for two cores, or
-# threads enough for a GPU
+# in 372 items ran on one core whatever its loop_config, in 992 items on 1.5 when called
+# back to back), so a sum at fewer than FEW_POINTS points splits its segments into chunks
+# of at least MIN_CHUNK, at most MAX_CHUNKS, until the items reach PARALLEL_ITEMS: eight
+# tasks for two cores, or threads enough for a GPU. (Within a butterfly run, launches of a
+# few ms with Python between them, the idle core still wakes too late to take a share.)
 PARALLEL_ITEMS = 4096
 MIN_CHUNK = 32
 MAX_CHUNKS = 32
 FEW_POINTS = PARALLEL_ITEMS      # below this many points the segments are chunked
-SCRATCH_SHAPE = (3, 2 * PARALLEL_ITEMS)   # the chunk sums (n_chunk * n_pts < 2 PARALLEL_ITEMS)
+# the chunk sums: n_chunk * n_pts <= ceil(PARALLEL_ITEMS / n_pts) * n_pts
+# < PARALLEL_ITEMS + n_pts <= PARALLEL_ITEMS + FEW_POINTS
+SCRATCH_SHAPE = (3, PARALLEL_ITEMS + FEW_POINTS)
 
 
 @ti.func

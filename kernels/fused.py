@@ -9,11 +9,16 @@ loop also costs a thread-pool dispatch (about 60 us here, against 4 us serialise
 parallel loop an evaluation carries the heavy work before the solve: the wake's Biot-Savart
 sums at the collocation points and midpoints, and the rows of the influence scratch. After
 the solve, the wing's velocity at its own midpoints runs in one thread for a small wing and
-in parallel for a large one (the caller's choice).
+in parallel for a large one (the caller's choice). For a small wing (tens of panels) the
+whole evaluation is one launch, evaluate_small, with the dense solve done inside it in one
+thread: on the 2-core machine of issue 10 an array argument cost 10-18 us, so that saves
+the second launch's arguments and the LAPACK call from Python.
 """
 import taichi as ti
 
 from . import F64_1, F64_2, F64_3, settings
+
+I32_1 = ti.types.ndarray(dtype=ti.i32, ndim=1)
 
 from .biot_savart import (add_velocity_loop, chunk_count, reduce_chunks, velocity_loops,
                           velocity_task)
@@ -24,28 +29,17 @@ from .loads import load_loop
 
 
 
-@ti.kernel
-def before_solve(
-    X: F64_3, Xd: F64_3, s_frac: F64_1, v_inf: F64_1, u_te: F64_2, travel: ti.f64,
-    symmetric: ti.i32,
-    ring: F64_3, ring_d: F64_3, shed_line: F64_2, pts: F64_2, pts_d: F64_2, pt_c2: F64_1,
-    normal: F64_2, area: F64_1, gamma_prev: F64_1, wake_lines: F64_3, wake_gamma: F64_2,
-    line_c2: F64_1, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1,
-    W: F64_2, u: F64_2, partial: F64_2, A: F64_2, rhs: F64_1,
-):
-    """Everything an evaluation needs before its solve.
-
-    From the panel vertices X (3, nc+1, ns+1), m, and their velocities Xd, m/s: the ring
-    vertices and velocities (ring, ring_d), the shed line (3, ns+1) after the time ``travel``
-    (with the induced velocity u_te (3, ns+1) at the trailing edge),
-    the points pts (3, npan + nmid), collocation points first, then the bound segments'
-    midpoints, with their velocities pts_d, the normals and areas (npan); the segment table:
-    the wing block from slot 0 (kernels/lattice.py, strengths of gamma_prev, rewritten after
-    the solve), then the n_rows shed rows, with the cores of line_c2; the wake's velocity u
-    (3, npan + nmid) at all the points (their own cores pt_c2: zeros); the
-    influence matrix A (npan, npan) with its scratch W; and the right-hand side
-    rhs (npan,) = -(v_inf - v_colloc + u) . n (no normal flow through the wing).
-    """
+@ti.func
+def _before_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(),
+                  v_inf: ti.template(), u_te: ti.template(), travel, symmetric,
+                  ring: ti.template(), ring_d: ti.template(), shed_line: ti.template(),
+                  pts: ti.template(), pts_d: ti.template(), pt_c2: ti.template(),
+                  normal: ti.template(), area: ti.template(), gamma_prev: ti.template(),
+                  wake_lines: ti.template(), wake_gamma: ti.template(), line_c2: ti.template(),
+                  n_rows, seg_a: ti.template(), seg_b: ti.template(), seg_g: ti.template(),
+                  seg_c2: ti.template(), W: ti.template(), u: ti.template(),
+                  partial: ti.template(), A: ti.template(), rhs: ti.template()):
+    """The loops of before_solve, to be called at a kernel's top level."""
     nc = X.shape[1] - 1
     ns = X.shape[2] - 1
     npan = nc * ns
@@ -79,6 +73,52 @@ def before_solve(
 
 
 @ti.kernel
+def before_solve(
+    X: F64_3, Xd: F64_3, s_frac: F64_1, v_inf: F64_1, u_te: F64_2, travel: ti.f64,
+    symmetric: ti.i32,
+    ring: F64_3, ring_d: F64_3, shed_line: F64_2, pts: F64_2, pts_d: F64_2, pt_c2: F64_1,
+    normal: F64_2, area: F64_1, gamma_prev: F64_1, wake_lines: F64_3, wake_gamma: F64_2,
+    line_c2: F64_1, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1,
+    W: F64_2, u: F64_2, partial: F64_2, A: F64_2, rhs: F64_1,
+):
+    """Everything an evaluation needs before its solve.
+
+    From the panel vertices X (3, nc+1, ns+1), m, and their velocities Xd, m/s: the ring
+    vertices and velocities (ring, ring_d), the shed line (3, ns+1) after the time ``travel``
+    (with the induced velocity u_te (3, ns+1) at the trailing edge),
+    the points pts (3, npan + nmid), collocation points first, then the bound segments'
+    midpoints, with their velocities pts_d, the normals and areas (npan); the segment table:
+    the wing block from slot 0 (kernels/lattice.py, strengths of gamma_prev, rewritten after
+    the solve), then the n_rows shed rows, with the cores of line_c2; the wake's velocity u
+    (3, npan + nmid) at all the points (their own cores pt_c2: zeros); the
+    influence matrix A (npan, npan) with its scratch W; and the right-hand side
+    rhs (npan,) = -(v_inf - v_colloc + u) . n (no normal flow through the wing).
+    """
+    _before_loops(X, Xd, s_frac, v_inf, u_te, travel, symmetric, ring, ring_d, shed_line, pts,
+                  pts_d, pt_c2, normal, area, gamma_prev, wake_lines, wake_gamma, line_c2,
+                  n_rows, seg_a, seg_b, seg_g, seg_c2, W, u, partial, A, rhs)
+
+
+@ti.func
+def _after_loops(X: ti.template(), ring: ti.template(), gamma: ti.template(),
+                 gamma_prev: ti.template(), v_inf: ti.template(), symmetric, rho, dt, normal_only,
+                 pts: ti.template(), pts_d: ti.template(), normal: ti.template(),
+                 area: ti.template(), seg_a: ti.template(), seg_b: ti.template(),
+                 seg_g: ti.template(), seg_c2: ti.template(), u: ti.template(),
+                 force: ti.template(), moment: ti.template(), parallel: ti.template()):
+    """The loops of after_solve, to be called at a kernel's top level."""
+    nc = ring.shape[1] - 1
+    ns = ring.shape[2] - 1
+    npan = nc * ns
+    n_block = rows_segment_count(nc + 1, ns)
+    wing_strength_loops(gamma, nc, ns, seg_g)
+    add_velocity_loop(pts, npan, pts.shape[1], seg_a, seg_b, seg_g, seg_c2, 0, n_block,
+                      symmetric, u, parallel)
+    load_loop(X, ring, pts, pts_d, u, npan, v_inf, gamma, gamma_prev, normal, area, rho, dt,
+              normal_only, force, moment)
+
+
+@ti.kernel
 def after_solve(
     X: F64_3, ring: F64_3, gamma: F64_1, gamma_prev: F64_1, v_inf: F64_1, symmetric: ti.i32,
     rho: ti.f64, dt: ti.f64, normal_only: ti.i32, pts: F64_2, pts_d: F64_2, normal: F64_2,
@@ -90,15 +130,85 @@ def after_solve(
     per-panel force and moment about the origin (3, npan) (kernels/loads.py; normal_only:
     the normal load model). parallel: run the midpoint sum as a parallel loop (for a large
     wing) rather than in one thread."""
-    nc = ring.shape[1] - 1
-    ns = ring.shape[2] - 1
-    npan = nc * ns
-    n_block = rows_segment_count(nc + 1, ns)
-    wing_strength_loops(gamma, nc, ns, seg_g)
-    add_velocity_loop(pts, npan, pts.shape[1], seg_a, seg_b, seg_g, seg_c2, 0, n_block,
-                      symmetric, u, parallel)
-    load_loop(X, ring, pts, pts_d, u, npan, v_inf, gamma, gamma_prev, normal, area, rho, dt,
-              normal_only, force, moment)
+    _after_loops(X, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, normal_only, pts, pts_d,
+                 normal, area, seg_a, seg_b, seg_g, seg_c2, u, force, moment, parallel)
+
+
+@ti.func
+def _solve_loop(A: ti.template(), rhs: ti.template(), lu: ti.template(), x: ti.template(),
+                status: ti.template()):
+    """x = A^-1 rhs by Gaussian elimination with partial pivoting in one thread, on the copy
+    lu of A (A and rhs are left as they are); status[0] = 1 when A or rhs holds a non-finite
+    value, 2 when a pivot is zero (a singular matrix), else 0. A loop to be called at a
+    kernel's top level: for the small systems of a butterfly-sized wing (tens of unknowns),
+    where it costs less than a LAPACK call from Python."""
+    n = rhs.shape[0]
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        bad = 0
+        for i in range(n):
+            x[i] = rhs[i]
+            if ti.math.isnan(rhs[i]) or ti.math.isinf(rhs[i]):
+                bad = 1
+            for j in range(n):
+                lu[i, j] = A[i, j]
+                if ti.math.isnan(A[i, j]) or ti.math.isinf(A[i, j]):
+                    bad = 1
+        if bad == 0:
+            for k in range(n):
+                p = k
+                big = ti.abs(lu[k, k])
+                for i in range(k + 1, n):
+                    if ti.abs(lu[i, k]) > big:
+                        big = ti.abs(lu[i, k])
+                        p = i
+                if big == 0.0:
+                    bad = 2
+                    break
+                if p != k:
+                    for j in range(k, n):
+                        t = lu[k, j]
+                        lu[k, j] = lu[p, j]
+                        lu[p, j] = t
+                    t = x[k]
+                    x[k] = x[p]
+                    x[p] = t
+                for i in range(k + 1, n):
+                    f = lu[i, k] / lu[k, k]
+                    if f != 0.0:
+                        for j in range(k + 1, n):
+                            lu[i, j] -= f * lu[k, j]
+                        x[i] -= f * x[k]
+        if bad == 0:
+            for r in range(n):
+                i = n - 1 - r
+                acc = x[i]
+                for j in range(i + 1, n):
+                    acc -= lu[i, j] * x[j]
+                x[i] = acc / lu[i, i]
+        status[0] = bad
+
+
+@ti.kernel
+def evaluate_small(
+    X: F64_3, Xd: F64_3, s_frac: F64_1, v_inf: F64_1, u_te: F64_2, travel: ti.f64,
+    symmetric: ti.i32,
+    ring: F64_3, ring_d: F64_3, shed_line: F64_2, pts: F64_2, pts_d: F64_2, pt_c2: F64_1,
+    normal: F64_2, area: F64_1, gamma_prev: F64_1, wake_lines: F64_3, wake_gamma: F64_2,
+    line_c2: F64_1, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1,
+    W: F64_2, u: F64_2, partial: F64_2, A: F64_2, rhs: F64_1, lu: F64_2, gamma: F64_1,
+    status: I32_1, rho: ti.f64, dt: ti.f64, normal_only: ti.i32, force: F64_2, moment: F64_2,
+):
+    """A whole evaluation in one launch, for a small wing: before_solve, the dense solve
+    (_solve_loop, in one thread: gamma (npan,) and status), then after_solve's loads (the
+    wing's own sum at its midpoints in one thread). What a launch costs in arguments (a
+    dozen microseconds an array) is that of the two launches and the LAPACK call it replaces."""
+    _before_loops(X, Xd, s_frac, v_inf, u_te, travel, symmetric, ring, ring_d, shed_line, pts,
+                  pts_d, pt_c2, normal, area, gamma_prev, wake_lines, wake_gamma, line_c2,
+                  n_rows, seg_a, seg_b, seg_g, seg_c2, W, u, partial, A, rhs)
+    _solve_loop(A, rhs, lu, gamma, status)
+    _after_loops(X, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, normal_only, pts, pts_d,
+                 normal, area, seg_a, seg_b, seg_g, seg_c2, u, force, moment, False)
 
 
 @ti.kernel

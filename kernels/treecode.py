@@ -75,6 +75,11 @@ with ``biot_savart.segment_velocity`` (the same cores as the direct sum, delta^2
 c2_pt) and an inner node is opened. theta = 0 accepts nothing: the walk then sums every
 segment directly and reproduces velocity_at_points to round-off (in another order).
 
+Parallelism: the walk, a loop over the targets, and the leaves' moments are parallel loops;
+the bounding boxes of the Morton keys and the inner nodes (n / LEAF of them, children before
+parents, through one scratch row) run in one thread, cheap on a CPU, slow on a GPU, where
+the inner nodes would want one parallel loop a level.
+
 Images in y = 0: the image system's velocity at p is M w(Mp), M = diag(1, -1, 1), w the
 segments' own velocity (biot_savart module docstring), so a symmetric target walks the same
 tree twice, at p and at Mp.
@@ -87,11 +92,11 @@ segments all told). Walk: per target O(log n) clusters plus a near field of a fe
 segments on a sheet at theta = 0.3, in one parallel loop over the targets, visited in their
 own Morton order for locality: O(n_pts log n_seg) against O(n_pts n_seg) for the direct sum.
 Measured on the rolled-up sheet (tools/bench_tree.py, symmetric, targets the ~n/2 vertices,
-2 cores shared with other work): max |v - v_direct| / max |v_direct| = 2e-5 to 4e-5 at
-theta = 0.3 for 2e3 to 1e5 segments; 4e-3 at theta = 0.5 and 5e-2 at 0.7 (the error grows
-about as theta^(p+1) times a large constant: the sheet's clusters, cut out of a lattice,
-carry degree-0 moments). The tree is 1.3 to 1.6 times faster than the direct sum at 2e4
-segments, 3 at 5e4, 5.8 at 1e5 (crossover between 1e4 and 2e4). The result is deterministic
+2 cores, 2026-12-16): max |v - v_direct| / max |v_direct| = 2e-5 to 4e-5 at theta = 0.3
+for 2e3 to 1e5 segments; 4e-3 at theta = 0.5 and 5e-2 at 0.7 (the error grows about as
+theta^(p+1) times a large constant: the sheet's clusters, cut out of a lattice, carry
+degree-0 moments). The tree is 0.94 times as fast as the direct sum at 1e4 segments, 1.52
+times at 2e4, 3.19 at 5e4 and 5.53 at 1e5 (README, "Large wakes"). The result is deterministic
 (a fixed summation order at every target; inner nodes built in one thread).
 
 Device: the scratch is NumPy (zero-copy on the CPU backend, the project's); on a GPU backend
@@ -113,7 +118,7 @@ THETA = 0.3         # default opening angle: accept when R < theta * distance
 CORE_FACTOR = 30.0  # accept only beyond CORE_FACTOR * sqrt(the cluster's spread of c2)
 LEAF = 64           # at most this many segments a leaf (at least LEAF / 2)
 MORTON_BITS = 21    # bits a coordinate of the Morton code (3 * 21 = 63 bits)
-NODE_FIELDS = 12    # node row: cx cy cz R core minx miny minz maxx maxy maxz (unused)
+NODE_FIELDS = 12    # node row: cx cy cz R c2m minx miny minz maxx maxy maxz dc2
 
 I64_1 = ti.types.ndarray(dtype=ti.i64, ndim=1)
 I32_2 = ti.types.ndarray(dtype=ti.i32, ndim=2)
@@ -589,9 +594,10 @@ class SegmentTree:
 
     Scratch (NumPy, sized on first use and grown by at least 1.5x only when a call needs more,
     so a series of calls of the same or smaller sizes allocates nothing but NumPy's argsort
-    result): the sorted segments (cap, 8), node rows (2^(D+1), NODE_FIELDS) and moments
-    (2^(D+1), 3 n_mom), Morton keys of segments and targets, and per-target counts (cap, 2)
-    of direct evaluations and cluster expansions (:attr:`counts`, after evaluate).
+    result): the sorted segments (cap, 8), node rows (2^(D+1), NODE_FIELDS), moments
+    (2^(D+1), 3 n_mom + 12) and curl moments (2^(D+1), 3 n_curl + 15), Morton keys of
+    segments and targets, and per-target counts (cap, 2) of direct evaluations and cluster
+    expansions (:attr:`counts`, after evaluate).
 
     order and leaf are compile-time choices (each order compiles its own kernels); theta and
     core_factor may change from call to call.

@@ -57,7 +57,9 @@ The roll-up's sum costs wake points x segments, quadratic in the wake's size. Fr
 TREE_MIN_SEGMENTS segments on (``wake_method`` "auto"; "direct" and "tree" force one) it is
 done by the Barnes-Hut treecode of kernels/treecode.py, to a relative error of about 4e-5 at
 its opening angle 0.3 (tests/test_treecode.py); the wake's velocity at the wing's own points
-(a few hundred of them, linear in the wake) is always the direct sum.
+(a few hundred of them, linear in the wake) and the induced_velocity query are always the
+direct sum. With "auto" a growing wake changes method when it crosses the size, a change of
+the roll-up's velocity of the order of the tree's error.
 
 Cores (kernels/biot_savart.py, Rosenhead-Moore): the wing's own segments (the bound lattice)
 have the core ``bound_core``, a numerical parameter to keep well below the panels (the
@@ -85,9 +87,14 @@ _MIRROR = np.array([1.0, -1.0, 1.0])
 # runs as a parallel loop: at one core's 3.4e8 evaluations/s, 2e5 take about 0.6 ms, ten
 # times a parallel dispatch on the CPU (kernels/fused.py); a butterfly wing asks 2e4
 PARALLEL_SELF_SUM = 200_000
+# panels up to which an evaluation is one launch with the dense solve inside it
+# (fused.evaluate_small, in one thread: 40 unknowns about 25 us, 64 about 0.1 ms) rather than
+# two launches around a LAPACK call (each array argument of a launch costs Taichi about a
+# dozen microseconds, and the call from Python about 40); CPU only
+SMALL_SOLVE = 64
 # segments of the whole lattice from which method "auto" rolls the wake up with the treecode:
-# tools/bench_tree.py measured the direct sum 0.84 x its time at 1e4 segments and 1.27 x at
-# 2e4 (a rolled-up sheet, targets at its vertices, theta 0.3; 5.8 x at 1e5)
+# tools/bench_tree.py measured the direct sum 0.94 x the tree's time at 1e4 segments and
+# 1.52 x at 2e4 (a rolled-up sheet, targets at its vertices, theta 0.3; 5.53 x at 1e5)
 TREE_MIN_SEGMENTS = 20_000
 WAKE_METHODS = ("auto", "direct", "tree")
 # Squire's constant in the growth of a viscous vortex core, r^2 = r0^2 + 4 alpha delta nu t
@@ -168,6 +175,8 @@ class VortexLattice:
             raise ValueError(f"rollup_every ({rollup}) must divide shed_every ({cfg.shed_every})")
         if cfg.wake_method not in WAKE_METHODS:
             raise ValueError(f"wake_method must be one of {WAKE_METHODS}, got {cfg.wake_method!r}")
+        if not 0.0 <= cfg.tree_theta < 1.0:
+            raise ValueError(f"tree_theta must be in [0, 1), got {cfg.tree_theta!r}")
         self.cfg = cfg
         self.rollup_every = rollup
         self.tree: treecode.SegmentTree | None = None     # made on the first tree sum
@@ -211,6 +220,9 @@ class VortexLattice:
         # exchanged with NumPy: the linear system, and the wake (shifted at each shedding)
         self.A = np.zeros((npan, npan))
         self.rhs = np.zeros(npan)
+        self.one_launch = npan <= SMALL_SOLVE and runtime.backend() == "cpu"
+        self.lu = _taichi((npan, npan))          # the one-launch solve's factors
+        self.status = np.zeros(1, dtype=np.int32)
         self.wake_lines = np.zeros((3, cap, ns + 1))
         self.wake_gamma = np.zeros((cap, ns))
         self.wake_age = np.zeros(cap)           # s since each line's vorticity was shed
@@ -252,14 +264,15 @@ class VortexLattice:
         n, k = self.steps, self.cfg.shed_every
         return 0.0 if n == 0 else (n - 1 - ((n - 1) // k) * k) * self.cfg.dt
 
-    def _lattice_velocity(self, res: AeroLoads, line_c2, pts, pt_c2, n_pts: int, out) -> None:
+    def _lattice_velocity(self, res: AeroLoads, line_c2, pts, pt_c2, n_pts: int, out,
+                          method: str = "direct") -> None:
         """Velocity at pts[:, :n_pts] (own cores squared pt_c2) of the whole lattice of the
         wing state ``res`` and the current wake (lines' cores squared line_c2), with images:
-        one launch (the segments built into the segment table on the way), or the treecode
-        (module docstring) for a lattice of TREE_MIN_SEGMENTS segments or more."""
+        one launch (the segments built into the segment table on the way), or by the
+        treecode (method "tree", or "auto" for a lattice of TREE_MIN_SEGMENTS segments or more:
+        module docstring)."""
         r1 = self.nc + 1 + self.n_rows
         n_seg = lattice.segment_count(r1, self.ns)
-        method = self.cfg.wake_method
         if method == "direct" or (method == "auto" and n_seg < TREE_MIN_SEGMENTS):
             fused.lattice_velocity(res.ring, res.gamma, res.shed_line, self.wake_lines,
                                    self.wake_gamma, line_c2, 0, r1, pts, pt_c2, n_pts, self.sym,
@@ -291,9 +304,29 @@ class VortexLattice:
         travel = cfg.shed_offset * cfg.dt + 0.5 * tau
         line_c2 = self._line_c2(self._core2(0.5 * tau))
         # geometry, segment table, the wake's velocity at the collocation points and the
-        # midpoints, influence matrix and right-hand side: one launch
+        # midpoints, influence matrix and right-hand side: one launch (with the solve and the
+        # loads for a small wing)
         ring = np.empty((3, nc + 1, ns + 1))
         shed_line = np.empty((3, ns + 1))
+        t = self.steps * self.cfg.dt
+        fp = np.empty((3, npan))
+        mp = np.empty((3, npan))
+        if self.one_launch:
+            gamma = np.empty(npan)
+            fused.evaluate_small(X, Xd, self.s_frac, self.v_inf_k, self._te_velocity(), travel,
+                                 self.sym, ring, self.ring_d, shed_line, self.pts, self.pts_d,
+                                 self.pts_c2, self.normal, self.area, self.gamma_prev,
+                                 self.wake_lines, self.wake_gamma, line_c2, self.n_rows,
+                                 self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.W, self.u,
+                                 self.partial, self.A, self.rhs, self.lu, gamma, self.status,
+                                 self.cfg.rho, self.cfg.dt, self.normal_loads, fp, mp)
+            status = int(self.status[0])
+            if status == 1:
+                raise NumericalError(self.steps, t,
+                                     "non-finite influence matrix or right-hand side")
+            if status == 2:
+                raise NumericalError(self.steps, t, "singular influence matrix (a zero pivot)")
+            return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t)
         fused.before_solve(X, Xd, self.s_frac, self.v_inf_k, self._te_velocity(), travel,
                            self.sym, ring,
                            self.ring_d, shed_line, self.pts, self.pts_d, self.pts_c2,
@@ -301,7 +334,6 @@ class VortexLattice:
                            self.wake_gamma, line_c2, self.n_rows, self.seg_a, self.seg_b,
                            self.seg_g, self.seg_c2, self.W, self.u, self.partial, self.A,
                            self.rhs)
-        t = self.steps * self.cfg.dt
         if not (np.isfinite(self.A).all() and np.isfinite(self.rhs).all()):
             raise NumericalError(self.steps, t, "non-finite influence matrix or right-hand side")
         try:
@@ -309,12 +341,15 @@ class VortexLattice:
         except np.linalg.LinAlgError as exc:
             raise NumericalError(self.steps, t, f"singular influence matrix ({exc})") from None
         # loads: the wing's own velocity at the midpoints, Kutta-Joukowski and dphi/dt
-        fp = np.empty((3, npan))
-        mp = np.empty((3, npan))
         fused.after_solve(X, ring, gamma, self.gamma_prev, self.v_inf_k, self.sym, self.cfg.rho,
                           self.cfg.dt, self.normal_loads, self.pts, self.pts_d, self.normal,
                           self.area, self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.u,
                           fp, mp, self.parallel_self_sum)
+        return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t)
+
+    def _totals(self, gamma, fp, mp, ring, shed_line, line_c2, t) -> AeroLoads:
+        """The evaluation's AeroLoads from its circulation and per-panel loads (the mirror
+        half added when symmetric); NumericalError on a non-finite result."""
         force = fp.sum(axis=1)
         moment = mp.sum(axis=1)
         if self.sym:
@@ -381,7 +416,7 @@ class VortexLattice:
         c2[:npts] = np.repeat(line_c2[self.nc + 2:self.nc + 2 + nl], m)
         c2[npts:npts + m] = self.r0_2
         out = np.empty((3, npts + m))
-        self._lattice_velocity(result, line_c2, pts, c2, npts + m, out)
+        self._lattice_velocity(result, line_c2, pts, c2, npts + m, out, self.cfg.wake_method)
         if not np.all(np.isfinite(out)):
             raise NumericalError(n_step, n_step * self.cfg.dt, "non-finite wake velocity")
         te = slice(self.cap * m, None)

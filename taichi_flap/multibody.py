@@ -345,7 +345,7 @@ def _links(model: Model, P: Poses):
 
 def potential(model: Model, P: Poses) -> float:
     """Gravitational potential energy at the poses P, J (zero at z = 0)."""
-    return model.g * sum(k * link.mass * float(com[2]) for link, com, k in _links(model, P))
+    return model.g * sum(k * link.mass * com[2].item() for link, com, k in _links(model, P))
 
 
 def energy(model: Model, q, qd, gravity: bool = True) -> float:

@@ -64,8 +64,8 @@ class VortexModel:
     bound_core: float
     rollup_every: int
     loads: str
-    method: str = "auto"          # the roll-up's sum: aero.WAKE_METHODS
-    tree_theta: float = 0.3       # the treecode's opening angle
+    method: str = "auto"          # the roll-up's sum: WAKE_METHODS
+    tree_theta: float = 0.3       # the treecode's opening angle (TREE_THETA)
 
     def summary(self) -> dict:
         return {"core_growth": self.growth, "squire_delta": self.squire_delta,
@@ -81,6 +81,10 @@ class VortexModel:
 
 
 LOAD_MODELS = ("kutta_joukowski", "normal")
+# the roll-up's sums and the treecode's default opening angle: aero.WAKE_METHODS and
+# kernels/treecode.THETA, repeated here because scenes know nothing of Taichi (a test ties them)
+WAKE_METHODS = ("auto", "direct", "tree")
+TREE_THETA = 0.3
 
 
 def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, chord: float,
@@ -97,12 +101,9 @@ def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, c
     loads = r.choice(data, "loads", LOAD_MODELS, default=loads_default)
     rollup = shed_every if rollup_every is None else rollup_every
     method = r.choice(wk, "wake.method", WAKE_METHODS, default="auto")
-    theta = r.num(wk, "wake.tree_theta", default=0.3, lo=0.0, hi=0.9)
+    theta = r.num(wk, "wake.tree_theta", default=TREE_THETA, lo=0.0, hi=0.9)
     return VortexModel(growth, 4.0 * SQUIRE_ALPHA * delta * nu if growth == "squire" else 0.0,
                        delta, bound, rollup, loads, method, theta)
-
-
-WAKE_METHODS = ("auto", "direct", "tree")     # aero.WAKE_METHODS (scenes know nothing of Taichi)
 
 
 class _Reader:

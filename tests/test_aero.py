@@ -180,15 +180,46 @@ def test_panel_forces_sum_to_the_whole_wing():
     np.testing.assert_allclose(res.moment, [0.0, 2 * M[1], 0.0], atol=1e-13 * abs(M[1]))
 
 
-def test_non_finite_geometry_is_a_numerical_error_naming_the_step():
-    """A non-finite vertex stops the evaluation with an error that names the step."""
+@pytest.mark.parametrize("one_launch", [True, False])
+def test_non_finite_geometry_is_a_numerical_error_naming_the_step(one_launch):
+    """A non-finite vertex stops the evaluation with an error that names the step, in the
+    one-launch evaluation of a small wing (its solve in the kernel) as in the two-launch one
+    around LAPACK."""
     sc, vl, X_W = make()
+    vl.one_launch = one_launch
     for n in range(3):
         vl.advance(vl.evaluate(*sc.motion.place(X_W, n * sc.dt)))
     X, Xd = sc.motion.place(X_W, 3 * sc.dt)
     X[2, 1, 1] = np.nan
-    with pytest.raises(NumericalError, match="step 3"):
+    with pytest.raises(NumericalError, match="step 3.*non-finite"):
         vl.evaluate(X, Xd)
+
+
+def test_one_launch_evaluation_equals_the_two_launches_around_lapack():
+    """A small wing's evaluation is one launch with its dense solve inside the kernel
+    (fused.evaluate_small, Gaussian elimination with partial pivoting); it gives the
+    two-launch path's circulation and panel loads to round-off, with a developed free wake,
+    its images and a moving wing, and a degenerate wing (every vertex at one point) stops both
+    with the same error."""
+    sc, vl, X_W = make()
+    assert vl.one_launch           # 15 panels, on the CPU
+    for n in range(8):
+        X, Xd = sc.motion.place(X_W, n * sc.dt)
+        vl.one_launch = False
+        two = vl.evaluate(X, Xd)
+        vl.one_launch = True
+        one = vl.evaluate(X, Xd)
+        for a, b in ((one.gamma, two.gamma), (one.force_panel, two.force_panel),
+                     (one.moment_panel, two.moment_panel)):
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-13 * np.abs(b).max())
+        vl.advance(one)
+    messages = []
+    for one_launch in (True, False):
+        vl.one_launch = one_launch
+        with pytest.raises(NumericalError) as err:
+            vl.evaluate(np.zeros_like(X), Xd)
+        messages.append(str(err.value))
+    assert messages[0] == messages[1]
 
 
 def test_grid_of_the_wrong_shape_is_rejected():

@@ -9,7 +9,8 @@ from taichi_flap import runtime
 
 runtime.ensure()
 
-from taichi_flap.kernels.biot_savart import FEW_POINTS, SCRATCH_SHAPE, velocity_at_points  # noqa: E402
+from taichi_flap.kernels.biot_savart import (  # noqa: E402
+    FEW_POINTS, SCRATCH_SHAPE, velocity_at_points)
 
 SCRATCH = np.zeros(SCRATCH_SHAPE)  # the kernel's chunk sums
 
@@ -346,3 +347,20 @@ def test_few_points_many_segments_is_chunked_deterministically():
         reps = FEW_POINTS // n + 1
         unchunked = induced(np.tile(pts, reps), a, b, g, 1e-4, sym)[:, :n]
         np.testing.assert_allclose(many, unchunked, rtol=1e-12, atol=1e-12 * np.abs(many).max())
+
+
+def test_the_chunk_scratch_holds_the_largest_chunked_sum():
+    """Just below FEW_POINTS points, with segments for two chunks, the chunked sum fills the
+    scratch (SCRATCH_SHAPE) nearly to its end: it equals the unchunked sum of the same
+    points at FEW_POINTS (one more point) to round-off."""
+    from taichi_flap.kernels.biot_savart import FEW_POINTS, MIN_CHUNK, PARALLEL_ITEMS
+    rng = np.random.default_rng(5)
+    n, m = FEW_POINTS - 1, 2 * MIN_CHUNK + 3
+    assert 2 * n <= SCRATCH_SHAPE[1] and -(-PARALLEL_ITEMS // n) == 2
+    pts = rng.uniform(-1.0, 1.0, (3, n + 1))
+    a = rng.uniform(-1.0, 1.0, (3, m))
+    b = a + rng.uniform(-0.05, 0.05, (3, m))
+    g = rng.standard_normal(m)
+    chunked = induced(pts[:, :n], a, b, g, 1e-4, 1)
+    whole = induced(pts, a, b, g, 1e-4, 1)[:, :n]
+    np.testing.assert_allclose(chunked, whole, rtol=1e-12, atol=1e-12 * np.abs(whole).max())

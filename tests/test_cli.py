@@ -147,15 +147,14 @@ def test_numerical_failure_names_the_step_and_keeps_what_was_computed(tmp_path, 
     5; the 5 steps before it are in timeseries.csv and summary.json records the error."""
     import taichi_flap.aero as aero_mod
 
-    real_solve = np.linalg.solve
+    real_totals = aero_mod.VortexLattice._totals
     calls = {"n": 0}
 
-    def failing_solve(A, b):
+    def failing_totals(self, gamma, *rest):      # the solved circulation of the 6th step
         calls["n"] += 1
-        x = real_solve(A, b)
-        return x * np.nan if calls["n"] == 6 else x
+        return real_totals(self, gamma * np.nan if calls["n"] == 6 else gamma, *rest)
 
-    monkeypatch.setattr(aero_mod.np.linalg, "solve", failing_solve)
+    monkeypatch.setattr(aero_mod.VortexLattice, "_totals", failing_totals)
     out = tmp_path / "out"
     assert cli.main(["run", str(write(tmp_path, GOOD)), "-o", str(out), "--quiet"]) == 1
     err = capsys.readouterr().err

@@ -249,18 +249,17 @@ def test_a_changed_level_runs_again(spanwise_study):
 
 
 def test_a_failed_level_exits_1_and_is_left_out_of_the_study(tmp_path, capsys, monkeypatch):
-    """A numerical failure in the finest level (its solve returns NaN): exit 1, the other
+    """A numerical failure in the finest level (its circulation made NaN): exit 1, the other
     levels are reported, the failure is named in the JSON and on stderr, and the level runs
     again next time (its summary records the error)."""
     import taichi_flap.aero as aero_mod
 
-    real_solve = np.linalg.solve
+    real_totals = aero_mod.VortexLattice._totals
 
-    def failing_solve(A, b):
-        x = real_solve(A, b)
-        return x * np.nan if A.shape[0] == 4 * 16 else x
+    def failing_totals(self, gamma, *rest):      # the solved circulation, finest level only
+        return real_totals(self, gamma * np.nan if gamma.size == 4 * 16 else gamma, *rest)
 
-    monkeypatch.setattr(aero_mod.np.linalg, "solve", failing_solve)
+    monkeypatch.setattr(aero_mod.VortexLattice, "_totals", failing_totals)
     out = tmp_path / "fail"
     argv = ["converge", AR4, "--vary", "wing.panels.spanwise=4,8,16", "--workers", "1",
             "--metric", "steady.CL_alpha_per_rad", "-o", str(out), "--quiet"]

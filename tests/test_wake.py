@@ -357,7 +357,8 @@ def test_the_butterflys_shed_core_is_as_thick_as_the_trailing_edge_boundary_laye
 def test_the_treecode_rolls_the_wake_up_as_the_direct_sum_does():
     """wake.method: tree replaces the roll-up's direct sum by the Barnes-Hut treecode
     (kernels/treecode.py): over a flapping run whose wake rolls up through its own starting
-    vortex, the loads and the wake's geometry stay within 1e-5 of the direct sum's at the
+    vortex, the loads (which feel the roll-up through the wake's geometry) stay within 1e-5
+    of the direct sum's at the
     default opening angle 0.3 (the treecode's velocity error is about 4e-5 of the largest
     velocity, and the loads feel it through the wake's positions only), and with theta = 0
     (every cluster opened: the same sum in another order) to 1e-11. Catches a treecode that
@@ -387,3 +388,37 @@ def test_a_bad_wake_method_names_its_key(extra, key):
     from taichi_flap.errors import SceneError
     with pytest.raises(SceneError, match=key.replace(".", r"\.")):
         scene.parse({**BASE, "wake": {**BASE["wake"], **extra}})
+
+
+def test_auto_takes_the_tree_from_its_size_on_and_the_settings_agree(monkeypatch):
+    """method auto rolls up with the direct sum below aero.TREE_MIN_SEGMENTS segments and with
+    the treecode from there on (the threshold lowered here to the run's size); the scene's
+    names and default match the engine's, and the summary records them."""
+    from taichi_flap import aero
+    from taichi_flap.kernels import treecode
+    assert scene.WAKE_METHODS == aero.WAKE_METHODS
+    assert scene.TREE_THETA == treecode.THETA == aero.AeroConfig.tree_theta
+    sc = scene.parse({**BASE, "time": {"dt": 0.02, "duration": 0.2}})
+    assert sc.vortex.summary()["wake_method"] == "auto"
+    assert simulate.run_wing(sc).summary["settings"]["wake_method"] == "auto"
+    used = []
+    monkeypatch.setattr(treecode.SegmentTree, "velocity",
+                        lambda self, *a, **k: used.append(a[7]) or a[9].fill(0.0))
+    vl, X_W = simulate.build(sc)
+    n_full = vl.n_block + 2 * (2 * sc.ns + 1)       # the lattice after two sheddings
+    monkeypatch.setattr(aero, "TREE_MIN_SEGMENTS", n_full)
+    for n in range(4):
+        vl.advance(vl.evaluate(*sc.motion.place(X_W, n * sc.dt)))
+    assert used and min(used) >= n_full
+    assert vl.tree is not None
+
+
+def test_a_butterfly_scene_takes_the_wake_method():
+    d = {"name": "b", "model": "butterfly", "preset": "parantica_sita", "mode": "tethered",
+         "fluid": {"density": 1.225, "speed": 1.54},
+         "kinematics": {"period": 0.096, "joints": {"beta": {"mean": 20.0, "cos": [30.0]}}},
+         "time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 0},
+         "wake": {"method": "tree", "tree_theta": 0.25}}
+    sc = scene.parse(d)
+    assert sc.vortex.aero_options()["wake_method"] == "tree"
+    assert sc.vortex.aero_options()["tree_theta"] == 0.25

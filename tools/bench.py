@@ -318,7 +318,8 @@ def bench_biot_savart(n, m, repeats, np_repeats, sym_check):
     rule(f"1. Biot-Savart throughput: N x M = {n} x {m} targets x segments, float64, "
          f"Rosenhead-Moore cores {CORE_MIN:g}-{CORE_MAX:g} per segment (and per target, "
          f"second half)")
-    print(f"Taichi CPU, {os.cpu_count()} threads; best of {repeats} repeats (NumPy: best of "
+    print(f"Taichi {runtime.backend()}, {runtime.threads() or 'GPU'} threads; best of {repeats} "
+          f"repeats (NumPy: best of "
           f"{np_repeats}) after a warm-up run; compilation + warm-up took {t_warm:.2f} s")
     print()
     hdr = f"{'variant':<52} {'best s':>9} {'evals/s':>10} {'vs (a)':>7}"

@@ -19,9 +19,10 @@ Each is run --repeat times (the machine is noisy; the minimum is the figure leas
 by other load, the median the typical one). Then the recorded period of one run of each
 scene is split, by wrapping the functions below with timers for that run (each line is the
 time spent in its functions less that in the other lines' functions they call, so the
-lines add up to the period): the Taichi launches of the evaluations (fused.before_solve
-and after_solve: the kernels' own work and Taichi's handling of their arguments), the
-LAPACK solves, the rest of VortexLattice.evaluate, the roll-up's launch
+lines add up to the period): the Taichi launches of the evaluations (fused.evaluate_small
+for the butterfly's 40 panels, its solve inside; before_solve and after_solve for a larger
+wing: the kernels' own work and Taichi's handling of their arguments), the LAPACK solves
+(the multibody model's small ones only, for a small wing), the rest of VortexLattice.evaluate, the roll-up's launch
 (fused.lattice_velocity) and the rest of VortexLattice._rollup, the rest of
 VortexLattice.advance (shedding, the wake's convection), the multibody model and the rest
 (the flight loop, kinematics, recording). The targets (issue 10, on the project's quiet
@@ -133,10 +134,10 @@ def main():
               f"{100 * rollup / total:5.1f} %")
 
 
-EVAL_LAUNCHES = "Taichi launches of the evaluations (before/after_solve)"
+EVAL_LAUNCHES = "Taichi launches of the evaluations (evaluate_small or before/after_solve)"
 LAPACK = "LAPACK solves (np.linalg.solve)"
 EVAL_REST = "VortexLattice.evaluate, the rest (Python, NumPy)"
-ROLLUP_LAUNCH = "roll-up launch (fused.lattice_velocity)"
+ROLLUP_LAUNCH = "roll-up launch (fused.lattice_velocity or the treecode)"
 ROLLUP_REST = "roll-up, the rest of VortexLattice._rollup (NumPy)"
 ADVANCE_REST = "VortexLattice.advance, the rest (shedding, convection)"
 MULTIBODY = "multibody (taichi_flap/multibody.py)"
@@ -153,10 +154,13 @@ def breakdown(sc) -> tuple[dict, dict]:
     from taichi_flap import aero, multibody
     from taichi_flap.kernels import fused
     VL = aero.VortexLattice
-    targets = [(fused, n, EVAL_LAUNCHES) for n in ("before_solve", "after_solve")]
+    targets = [(fused, n, EVAL_LAUNCHES)
+               for n in ("evaluate_small", "before_solve", "after_solve")]
     targets += [(aero.np.linalg, "solve", LAPACK)]   # multibody's 3 x 3 (free flight) too
     targets += [(VL, "evaluate", EVAL_REST)]
     targets += [(fused, "lattice_velocity", ROLLUP_LAUNCH)]
+    from taichi_flap.kernels import treecode
+    targets += [(treecode.SegmentTree, "velocity", ROLLUP_LAUNCH)]
     targets += [(VL, "_rollup", ROLLUP_REST)]
     targets += [(VL, "advance", ADVANCE_REST)]
     targets += [(multibody, n, MULTIBODY)
