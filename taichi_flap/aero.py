@@ -221,7 +221,8 @@ class VortexLattice:
         self.A = np.zeros((npan, npan))
         self.rhs = np.zeros(npan)
         self.one_launch = npan <= SMALL_SOLVE and runtime.backend() == "cpu"
-        self.lu = _taichi((npan, npan))          # the one-launch solve's factors
+        # the one-launch solve's factors (npan^2: only for a small wing)
+        self.lu = _taichi((npan, npan) if self.one_launch else (1, 1))
         self.status = np.zeros(1, dtype=np.int32)
         self.wake_lines = np.zeros((3, cap, ns + 1))
         self.wake_gamma = np.zeros((cap, ns))
