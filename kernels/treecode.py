@@ -347,44 +347,26 @@ def _morton(x, y, z, box: ti.template(), row):
 
 
 @ti.kernel
-def _segment_keys(seg_a: F64_2, seg_b: F64_2, n_seg: ti.i32, box: F64_2, keys: I64_1):
-    """keys[j] = Morton code of segment j's midpoint, j < n_seg, in the cube bounding the
-    midpoints (written to box[0, :])."""
+def _morton_keys(a: F64_2, b: F64_2, n: ti.i32, box: F64_2, row: ti.i32, keys: I64_1):
+    """keys[j] = Morton code of the midpoint of a[:, j] -> b[:, j], j < n (a segment's; a
+    point's own with b = a: 0.5 (p + p) = p exactly), in the cube bounding those midpoints,
+    written to box[row, :] (row 0: the segments, 1: the targets)."""
     ti.loop_config(serialize=True)
     for _ in range(1):
         lo = ti.Vector([1e300, 1e300, 1e300])
         hi = -lo
-        for j in range(n_seg):
+        for j in range(n):
             for k in ti.static(range(3)):
-                m = 0.5 * (seg_a[k, j] + seg_b[k, j])
+                m = 0.5 * (a[k, j] + b[k, j])
                 lo[k] = ti.min(lo[k], m)
                 hi[k] = ti.max(hi[k], m)
         ext = ti.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-300)
         for k in ti.static(range(3)):
-            box[0, k] = lo[k]
-        box[0, 3] = ext
-    for j in range(n_seg):
-        keys[j] = _morton(0.5 * (seg_a[0, j] + seg_b[0, j]), 0.5 * (seg_a[1, j] + seg_b[1, j]),
-                          0.5 * (seg_a[2, j] + seg_b[2, j]), box, 0)
-
-
-@ti.kernel
-def _point_keys(pts: F64_2, n_pts: ti.i32, box: F64_2, keys: I64_1):
-    """keys[i] = Morton code of target i < n_pts in the cube bounding them (box[1, :])."""
-    ti.loop_config(serialize=True)
-    for _ in range(1):
-        lo = ti.Vector([1e300, 1e300, 1e300])
-        hi = -lo
-        for i in range(n_pts):
-            for k in ti.static(range(3)):
-                lo[k] = ti.min(lo[k], pts[k, i])
-                hi[k] = ti.max(hi[k], pts[k, i])
-        ext = ti.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-300)
-        for k in ti.static(range(3)):
-            box[1, k] = lo[k]
-        box[1, 3] = ext
-    for i in range(n_pts):
-        keys[i] = _morton(pts[0, i], pts[1, i], pts[2, i], box, 1)
+            box[row, k] = lo[k]
+        box[row, 3] = ext
+    for j in range(n):
+        keys[j] = _morton(0.5 * (a[0, j] + b[0, j]), 0.5 * (a[1, j] + b[1, j]),
+                          0.5 * (a[2, j] + b[2, j]), box, row)
 
 
 @ti.kernel
@@ -665,7 +647,7 @@ class SegmentTree:
         self.depth = depth_for(max(n_seg, 1), self.leaf)
         if n_seg == 0:
             return
-        _segment_keys(seg_a, seg_b, n_seg, self.box, self.seg_keys)
+        _morton_keys(seg_a, seg_b, n_seg, self.box, 0, self.seg_keys)
         perm = np.argsort(self.seg_keys[:n_seg])
         _build(seg_a, seg_b, seg_g, seg_c2, n_seg, self.depth, perm, self.seg, self.node,
                self.mom, self.cmom, self._m2m_idx, self._m2m_coef, self._curl_idx,
@@ -684,7 +666,7 @@ class SegmentTree:
             _zero(out, n_pts)
             self._counts[:n_pts] = 0
             return
-        _point_keys(pts, n_pts, self.box, self.pt_keys)
+        _morton_keys(pts, pts, n_pts, self.box, 1, self.pt_keys)
         perm = np.argsort(self.pt_keys[:n_pts])
         _evaluate(pts, pt_c2, n_pts, perm, int(symmetric), self.seg, self.node, self.cmom,
                   self.n_seg, self.depth, self.theta if theta is None else float(theta),
@@ -702,21 +684,3 @@ class SegmentTree:
         """(n_pts, 2) int32 of the last evaluate: per target, direct segment evaluations and
         cluster expansions (images included)."""
         return self._counts[:self._n_eval]
-
-
-_DEFAULT: SegmentTree | None = None
-
-
-def tree_velocity(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, n_seg, symmetric,
-                  theta=THETA, out=None):
-    """velocity_at_points' quantity by a module-wide :class:`SegmentTree` of the default
-    order (its scratch reused from call to call). out: (3, >= n_pts) float64, overwritten;
-    allocated (NumPy) and returned when None."""
-    global _DEFAULT
-    if _DEFAULT is None:
-        _DEFAULT = SegmentTree()
-    if out is None:
-        out = np.zeros((3, int(n_pts)))
-    _DEFAULT.velocity(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, n_seg, symmetric, out,
-                      theta)
-    return out

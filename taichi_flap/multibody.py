@@ -71,21 +71,6 @@ def _cos_sin(a):
     return math.cos(a), math.sin(a)
 
 
-def rot_x(a):
-    c, s = _cos_sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def rot_y(a):
-    c, s = _cos_sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def rot_z(a):
-    c, s = _cos_sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 @dataclass(frozen=True)
 class Link:
     """mass kg; com (3,) m and inertia (3, 3) kg m^2 about the centre of mass, both in the

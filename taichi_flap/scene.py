@@ -48,6 +48,12 @@ class WingScene:
         return int(math.floor(self.duration / self.dt + 1e-9)) + 1
 
 
+# the roll-up's sums and the treecode's default opening angle: aero.WAKE_METHODS and
+# kernels/treecode.THETA, repeated here because scenes know nothing of Taichi (a test ties them)
+WAKE_METHODS = ("auto", "direct", "tree")
+TREE_THETA = 0.3
+
+
 @dataclass(frozen=True)
 class VortexModel:
     """How the vortex lattice is regularised, rolled up and loaded (both models; SI).
@@ -65,7 +71,7 @@ class VortexModel:
     rollup_every: int
     loads: str
     method: str = "auto"          # the roll-up's sum: WAKE_METHODS
-    tree_theta: float = 0.3       # the treecode's opening angle (TREE_THETA)
+    tree_theta: float = TREE_THETA    # the treecode's opening angle
 
     def summary(self) -> dict:
         return {"core_growth": self.growth, "squire_delta": self.squire_delta,
@@ -81,10 +87,6 @@ class VortexModel:
 
 
 LOAD_MODELS = ("kutta_joukowski", "normal")
-# the roll-up's sums and the treecode's default opening angle: aero.WAKE_METHODS and
-# kernels/treecode.THETA, repeated here because scenes know nothing of Taichi (a test ties them)
-WAKE_METHODS = ("auto", "direct", "tree")
-TREE_THETA = 0.3
 
 
 def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, chord: float,

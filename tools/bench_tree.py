@@ -17,10 +17,8 @@ error and time against theta at 2e4 segments. Timings vary on a shared machine; 
 ratios. Nothing here passes or fails on a time.
 """
 import argparse
-import math
 import os
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -32,24 +30,14 @@ from taichi_flap import runtime  # noqa: E402
 
 runtime.ensure()
 
-import taichi as ti  # noqa: E402
-
 from taichi_flap.kernels import biot_savart as bs  # noqa: E402
 from taichi_flap.kernels import treecode as tc  # noqa: E402
 from test_treecode import rolled_up_sheet  # noqa: E402
 
+from bench import best_of  # noqa: E402  (tools/bench.py's timer)
+
 SCRATCH = np.zeros(bs.SCRATCH_SHAPE)
 NS = 50  # strips
-
-
-def best_of(fn, repeats):
-    best = math.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        ti.sync()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def case(n_seg):
