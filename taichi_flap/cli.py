@@ -90,6 +90,42 @@ the same overrides and scene, without error, is not run again. Exit status: 0 do
 """
 
 
+TRIM_HELP = """\
+The trajectory search of section 3.1: from a free-flight scene as the starting guess, find
+the joints' Fourier coefficients and the initial thorax state that the scene's search
+block frees so that the flight repeats its state after one period, by minimising eq. (6),
+
+  J = sum_i Q_i (s_f,i - s_s,i)^2 + R (E_f - E_s + sum_j int tau_j dtheta_j),
+
+i over z, pitch, xd, zd, pitch rate (x and z are cyclic; z's residual stays in J). SciPy's
+bounded least squares (trust region), its Jacobian by forward differences evaluated in
+parallel. A search runs in rounds: each later round warms up on the path the previous
+round's best flight flew, so that the wake at the release is the flight's own.
+
+Writes OUTDIR/search.csv (one row per evaluation; the same command resumes from it),
+OUTDIR/round_K/ (each round's best flight), periodic.yaml (a runnable scene of the orbit,
+10 periods), summary.json (J, its terms, the residuals in SI, the energy, the evaluations,
+the Floquet multipliers) and search.png. Exit status: 0 found (periodic within the
+tolerances: 1 mm, 1 deg, 0.02 m/s, 0.02 m/s, 30 deg/s); 1 not found (the best is still
+written); 2 bad input; 130 interrupted. See docs/periodic.md.
+
+  search:
+    joints: {th_a.mean: [-30, 30], th.mean: [-10, 20], beta.cos1: [60, 85]}   # deg
+    thorax: {pitch_deg: [-30, 60], xd: [0.3, 3.0], zd: [-1, 1], pitch_rate_deg: [-2000, 2000]}
+    weights: {z: 1, th_t: 1, xd: 1, zd: 1, th_t_d: 1, energy: 1.0e-6}         # optional
+    fd_step: 1.0e-3        # a fraction of each range;  evaluations: 120;  rounds: 3
+"""
+
+FLOQUET_HELP = """\
+The Floquet multipliers of a periodic free flight: the period map P from the state at the
+release (pitch, xd, zd, pitch rate; with a torsion wing also the twist and its rate) to the
+state one period later, its Jacobian by central differences (2 x states flights, in
+parallel), and the eigenvalues with their eigenvectors. The scene must warm up on its own
+orbit (thorax.warmup_path, as trim writes it): each perturbed flight starts from the same
+wake, so the map perturbs the body alone. Exit status: 0 done; 1 a flight failed; 2 bad
+input.
+"""
+
 FIELD_HELP = """\
 The flow field of a run's snapshot, like the paper's Fig. 6: arrows of the induced
 velocity (relative to the mainstream) at the lattice points of several parallel planes,
@@ -143,10 +179,45 @@ def main(argv=None) -> int:
     c.add_argument("--workers", type=_positive_int, metavar="N",
                    help="levels run at once, each in its own process (default: the CPU "
                         "count; 1 runs them in this process)")
+    c.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the levels on an existing Dask distributed cluster (e.g. "
+                        "tcp://host:8786) instead of local processes")
     c.add_argument("-o", "--out", metavar="OUTDIR",
                    help="output folder (default runs/<scene name>-converge/)")
     c.add_argument("--quiet", action="store_true",
                    help="no progress lines (warnings are still written)")
+    t = sub.add_parser("trim", help="search a periodic free flight (section 3, eq. 6)",
+                       description=TRIM_HELP,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    t.add_argument("scene", help="a free-flight scene with a search block")
+    t.add_argument("-o", "--out", metavar="OUTDIR",
+                   help="output folder (default runs/<scene name>-trim/); a folder with a "
+                        "search.csv resumes that search")
+    t.add_argument("--workers", type=_positive_int, metavar="N",
+                   help="evaluations at once, each in its own process (default: the CPU "
+                        "count; 1 runs them in this process)")
+    t.add_argument("--scheduler", metavar="ADDRESS",
+                   help="evaluate on an existing Dask distributed cluster instead")
+    t.add_argument("--no-floquet", action="store_true",
+                   help="skip the Floquet multipliers of the found orbit")
+    t.add_argument("--quiet", action="store_true", help="no progress lines")
+    fq = sub.add_parser("floquet", help="Floquet multipliers of a periodic flight",
+                        description=FLOQUET_HELP,
+                        formatter_class=argparse.RawDescriptionHelpFormatter)
+    fq.add_argument("scene", help="a free-flight scene with thorax.warmup_path (trim's "
+                                  "periodic.yaml)")
+    fq.add_argument("--fd-step", type=_positive_float, default=1e-3, metavar="F",
+                    help="central-difference step, a fraction of each state's scale "
+                         "(default 1e-3)")
+    fq.add_argument("--set", action="append", metavar="KEY=VALUE", default=[],
+                    help="override a dotted scene key (repeatable), e.g. "
+                         "time.steps_per_period=2000")
+    fq.add_argument("--workers", type=_positive_int, metavar="N",
+                    help="evaluations at once (default: the CPU count)")
+    fq.add_argument("--scheduler", metavar="ADDRESS",
+                    help="evaluate on an existing Dask distributed cluster instead")
+    fq.add_argument("-o", "--out", metavar="FILE.json",
+                    help="write the multipliers there (default: print only)")
     from .output_options import PLANES
 
     k = sub.add_parser("compare", help="overlay butterfly runs like Fig. 15",
@@ -188,6 +259,10 @@ def main(argv=None) -> int:
     args = p.parse_args(_joined_ranges(argv if argv is not None else sys.argv[1:]))
     if args.cmd == "converge":
         return _converge(args)
+    if args.cmd == "trim":
+        return _trim(args)
+    if args.cmd == "floquet":
+        return _floquet(args)
     if args.cmd == "compare":
         return _compare(args)
     if args.cmd == "field":
@@ -415,6 +490,119 @@ def _compare(args) -> int:
     return 0
 
 
+def _trim(args) -> int:
+    from . import scene as scene_mod
+    from .errors import SceneError
+    from .studies import periodic, runner
+
+    try:
+        raw = scene_mod.read_yaml(args.scene)
+        sc = scene_mod.parse(raw, args.scene)
+        spec = periodic.parse_search(raw, args.scene)
+        periodic.start_values(raw, spec, args.scene)
+    except SceneError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    outdir = Path(args.out) if args.out else Path("runs") / f"{sc.name}-trim"
+    try:
+        outdir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        print(f"error: cannot create the output folder {outdir}: {exc.strerror or exc}",
+              file=sys.stderr)
+        return 2
+    say = (lambda s: None) if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
+    try:
+        executor = runner.executor_for(args.workers, args.scheduler, len(spec.names))
+    except (RuntimeError, OSError, ValueError) as exc:
+        print(f"error: {str(exc)[:300]}", file=sys.stderr)
+        return 2
+    try:
+        summary = periodic.search(args.scene, outdir, executor, progress=say)
+        if not args.no_floquet:
+            found = scene_mod.load(outdir / "periodic.yaml")
+            say("the Floquet multipliers of the found orbit ...")
+            summary["floquet"] = periodic.multipliers_of(found, executor)
+            periodic.write_summary(outdir, summary)
+    except KeyboardInterrupt:
+        executor.close(cancel=True)
+        print(f"interrupted: {outdir / 'search.csv'} keeps the evaluations done; the same "
+              "command resumes", file=sys.stderr)
+        return 130
+    except ValueError as exc:          # the folder's log is another search's
+        executor.close(cancel=True)
+        print(f"error: {str(exc)[:300]}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        executor.close(cancel=True)
+        print(f"error: cannot write the search to {outdir}: {exc.strerror or exc}",
+              file=sys.stderr)
+        return 2
+    executor.close()
+    res = summary["residuals"]
+    print(f"{sc.name}: J = {summary['J']:.4e} after {summary['evaluations']} evaluations "
+          f"({summary['evaluations_run']} run, {summary['wall_s']:.0f} s); residuals dz = "
+          f"{res['z'] * 1e3:.3f} mm, d pitch = {math.degrees(res['th_t']):.3f} deg, d xd = "
+          f"{res['xd']:.4f} m/s, d zd = {res['zd']:.4f} m/s, d pitch rate = "
+          f"{math.degrees(res['th_t_d']):.2f} deg/s; mean forward speed "
+          f"{summary['mean_forward_speed']:.3f} m/s")
+    for line in periodic.describe(summary["floquet"]) if "floquet" in summary else []:
+        print("  " + line)
+    print(f"wrote {outdir}/periodic.yaml, summary.json, search.csv, search.png")
+    return 0 if summary["periodic"] else 1
+
+
+def _floquet(args) -> int:
+    import json
+
+    from . import scene as scene_mod
+    from .errors import SceneError
+    from .output import atomic_write, _json_safe
+    from .studies import periodic, runner, study
+
+    try:
+        over = {}
+        for text in args.set:
+            key, sep, value = text.partition("=")
+            if not sep or not key:
+                raise study.StudyError(f"--set: expected KEY=VALUE, got {text[:60]!r}")
+            over = scene_mod.merge(over, study.nested(key, study._scalar(value, key)))
+        sc = scene_mod.load(args.scene, over or None)
+        if getattr(sc, "mode", None) != "free" or sc.warmup_path is None:
+            raise study.StudyError(f"{args.scene}: expected a free flight that warms up on "
+                                   "its own orbit (thorax.warmup_path: trim's periodic.yaml)")
+    except (SceneError, study.StudyError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    try:
+        executor = runner.executor_for(args.workers, args.scheduler, 2 * len(
+            periodic.map_states(sc)))
+    except (RuntimeError, OSError, ValueError) as exc:
+        print(f"error: {str(exc)[:300]}", file=sys.stderr)
+        return 2
+    try:
+        block = periodic.multipliers_of(sc, executor, args.fd_step)
+    except KeyboardInterrupt:
+        executor.close(cancel=True)
+        return 130
+    except RuntimeError as exc:
+        executor.close(cancel=True)
+        print(f"error: {str(exc)[:300]}", file=sys.stderr)
+        return 1
+    executor.close()
+    block["scene"], block["overrides"] = str(args.scene), over
+    if args.out:
+        try:
+            atomic_write(args.out, json.dumps(_json_safe(block), indent=2) + "\n")
+        except OSError as exc:
+            print(f"error: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
+            return 2
+    print(f"{sc.name}: the period map's multipliers ({block['evaluations']} flights, "
+          f"{block['wall_s']:.0f} s):")
+    for line in periodic.describe(block):
+        print("  " + line)
+    return 0
+
+
 def _converge(args) -> int:
     from .errors import SceneError
     from .studies import study
@@ -436,8 +624,16 @@ def _converge(args) -> int:
               file=sys.stderr)
         return 2
     try:
-        return study.execute(plan, workers=args.workers, quiet=args.quiet)
-    except OSError as exc:
+        executor = None
+        if args.scheduler:
+            from .studies import runner
+
+            executor = runner.DaskCluster(args.scheduler)
+        return study.execute(plan, workers=args.workers, quiet=args.quiet, executor=executor)
+    except (RuntimeError, OSError) as exc:
+        if not isinstance(exc, OSError):
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
         print(f"error: cannot write the study to {plan.outdir}: {exc.strerror or exc}",
               file=sys.stderr)
         return 2

@@ -61,6 +61,7 @@ class ButterflyScene:
     vortex: object                 # scene.VortexModel: cores, roll-up, load model
     torsion: object = None         # torsion.Torsion: a passive feathering joint, or rigid
     output: object = None          # output_options.OutputOptions (None: none asked for)
+    warmup_path: object = None     # trajectory.ThoraxPath of a free flight's warm-up, or None
 
     @property
     def dt(self) -> float:
@@ -79,6 +80,9 @@ class ButterflyScene:
 COLUMNS_COMMON = ("step", "t", "x", "z", "th_t", "xd", "zd", "th_t_d",
                   "th_a", "beta", "eta", "th", "th_des", "tau_th", "P_joints", "P_air", "E")
 COLUMNS_TETHERED = ("L", "D", "M", "L_aero", "D_aero", "M_aero")
+# free flight: the generalised force (N, N, N m on x, z, th_t, gravity included) that holds
+# the thorax on its path: zero once it is released (run(..., hold=True) keeps it held)
+COLUMNS_FREE = ("F_hold_x", "F_hold_z", "M_hold")
 COLUMNS_TORSION = ("tau_ff", "tau_spring", "tau_damper", "P_ff", "P_spring", "P_damper")
 
 
@@ -89,6 +93,7 @@ class FlightRun:
     table: np.ndarray
     summary: dict = field(default_factory=dict)
     error: str | None = None
+    last: dict | None = None       # the last recorded evaluation (Coupled.last): q, qd, ...
 
 
 def wing_mesh(sc: ButterflyScene):
@@ -157,6 +162,22 @@ class Coupled:
         # both wings: the right one adds the same generalised force in planar coordinates
         return 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
                                               loads.moment_panel.sum(axis=1)), loads, X
+
+    def rebase(self, t, held, released):
+        """A release that jumps: the body leaves the warm-up's held state (q, qd) for a
+        different state at t (a perturbed initial condition, or a warm-up path that ends off
+        the scene's state). The perturbed state carries its own bound circulation, so the
+        jump is not an impulse: the circulation history is shifted by the difference of the
+        two states' circulations at t, and the first step's dGamma/dt is the held flight's.
+        The wake is not touched: it is the one the warm-up shed."""
+        if self.vl is None:
+            return
+        gammas = []
+        for q, qd in (held, released):
+            q, qd, _, _ = self.prescribed(t, q, qd)
+            _, loads, _ = self._air(t, mb.poses(self.sc.model, q), qd)
+            gammas.append(loads.gamma)
+        self.vl.gamma_prev += gammas[1] - gammas[0]
 
     def _feedforward(self, t, q, qd, qdd_p, desired, free, M, h):
         """tau_ff of eq. (7) for one wing, N m (torsion.FEEDFORWARDS). "inertial": the torque
@@ -227,6 +248,18 @@ def body_ellipsoids(sc: ButterflyScene, P, q) -> dict:
             "q": np.asarray(q, float).copy()}
 
 
+def held_thorax(sc: ButterflyScene, t: float) -> tuple[np.ndarray, np.ndarray]:
+    """Where the thorax is held at t: (q (3,), qd (3,)) of (x, z, th_t), m, rad, m/s, rad/s
+    in I. Tethered: still at the scene's thorax. Free flight's warm-up (t < 0): on the
+    scene's warm-up path when it has one, else moving at the starting velocity."""
+    if sc.mode != "free":
+        return np.array(sc.thorax, float), np.zeros(3)
+    if sc.warmup_path is not None:
+        return sc.warmup_path(t)
+    v0 = np.array(sc.thorax_rates, float)
+    return np.array(sc.thorax, float) + v0 * t, v0
+
+
 def sensor(last) -> tuple[np.ndarray, np.ndarray]:
     """(L, D, M) total and aerodynamic, from the stored evaluation at the recorded time."""
     qdd, M, hi, ta = last["qdd"], last["M"], last["h_inertial"], last["tau_air"]
@@ -236,11 +269,12 @@ def sensor(last) -> tuple[np.ndarray, np.ndarray]:
 
 
 def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
-        recorder=None) -> FlightRun:
+        recorder=None, hold: bool = False) -> FlightRun:
     """Warm-up periods (thorax held at its starting state moving with its starting velocity,
     joints on their trajectories, so that the wake forms), then the recorded periods: the
     thorax stays held when tethered and is released in free flight, and a passive torsion
-    wing's feathering joint is released, at theta_d + initial_offset with e_d = 0.
+    wing's feathering joint is released, at theta_d + initial_offset with e_d =
+    initial_rate (the scene's torsion block).
 
     coupling: "heun", the paper's modified Euler with the air's loads of each stage (loose:
     unstable for a torsion wing whose added inertia is near its own); "strong", its
@@ -248,6 +282,8 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     wing, heun otherwise. A "rigid" feedforward without a table first runs the rigid scene
     for one recorded period (the same warm-up) and takes its feathering torque.
     recorder: a snapshots.Recorder that takes the snapshots it wants of the recording.
+    hold: a free flight's thorax stays on its warm-up path through the recording too (its
+    F_hold columns then say what force would hold it there: the trim of the mean forces).
     """
     if coupling not in (None, "heun", "strong"):
         raise ValueError(f"coupling: expected 'heun' or 'strong', got {coupling!r}")
@@ -279,15 +315,13 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     # free flight releases the thorax (eq. 5: tau_cont1 = 0); the joints stay prescribed,
     # except a torsion wing's feathering
     free_rec = np.zeros(mb.NQ, bool)
-    if sc.mode == "free":
+    if sc.mode == "free" and not hold:
         free_rec[:3] = True
     if tors is not None:
         free_rec[mb.TH] = True
-    v0 = np.array(sc.thorax_rates) if sc.mode == "free" else np.zeros(3)
     q = np.zeros(mb.NQ)
     qd = np.zeros(mb.NQ)
-    q[:3] = np.array(sc.thorax) - v0 * n_warm * dt     # where the warm-up starts
-    qd[:3] = v0
+    q[:3], qd[:3] = held_thorax(sc, -n_warm * dt)       # where the warm-up starts
     if tors is not None:
         # the warm-up holds the wing at theta_d + offset, so that the release is no jump of
         # the geometry (the lattice would read one as an impulse through its dG/dt)
@@ -306,9 +340,19 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         recording = n >= n_warm
         free = free_rec if recording else np.zeros(mb.NQ, bool)
         if not free[:3].any():
-            # held thorax (moving at its starting velocity; still when tethered)
-            q[:3] = np.array(sc.thorax) + v0 * t
-            qd[:3] = v0
+            q[:3], qd[:3] = held_thorax(sc, t)
+        elif n == n_warm:
+            # the release: the recording starts at the scene's thorax state
+            held = (q.copy(), qd.copy())
+            q[:3], qd[:3] = sc.thorax, sc.thorax_rates
+            if tors is not None:
+                qd[mb.TH] = tors.initial_rate
+            if not (np.array_equal(q, held[0]) and np.array_equal(qd, held[1])):
+                try:
+                    cp.rebase(t, held, (q, qd))
+                except NumericalError as exc:
+                    error = f"step 0 (t = 0 s, the release): {exc.what}"
+                    break
         try:
             if n == total - 1:
                 # the last recorded state: evaluate it (or take the strong step's last
@@ -341,7 +385,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
                                                   between=cp.commit)
                 record = cp.last               # the first stage's, kept
             if not free[:3].any():
-                q_new[:3] = np.array(sc.thorax) + v0 * (t + dt)
+                q_new[:3], qd_new[:3] = held_thorax(sc, t + dt)
         except NumericalError as exc:
             error = (f"step {n - n_warm} (t = {t:.6g} s, counted from the start of the "
                      f"recording): {exc.what}")
@@ -353,7 +397,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         if progress is not None:
             progress(n + 1, total)
     table = table[:done]
-    out = FlightRun(sc, cols, table, error=error)
+    out = FlightRun(sc, cols, table, error=error, last=dict(record) if done and error is None else None)
     out.summary = summarise(sc, table, cols, time.perf_counter() - t_wall, error)
     if pre_run:
         out.summary["torsion"]["feedforward_run_s"] = pre_run
@@ -376,7 +420,7 @@ class _Stages:
 
 
 def columns(sc: ButterflyScene) -> tuple:
-    return (COLUMNS_COMMON + (COLUMNS_TETHERED if sc.mode == "tethered" else ())
+    return (COLUMNS_COMMON + (COLUMNS_TETHERED if sc.mode == "tethered" else COLUMNS_FREE)
             + (COLUMNS_TORSION if sc.torsion is not None else ()))
 
 
@@ -393,6 +437,8 @@ def record_row(sc: ButterflyScene, step: int, t: float, last: dict) -> list:
     if sc.mode == "tethered":
         ldm, ldm_air = sensor(last)
         row += ldm.tolist() + ldm_air.tolist()
+    else:
+        row += tau[:3].tolist()
     if sc.torsion is not None:
         parts = last["parts"] or (0.0, 0.0, 0.0)
         row += [*parts, *(2.0 * p * qd_th for p in parts)]

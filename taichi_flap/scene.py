@@ -409,12 +409,45 @@ def _fourier(r: _Reader, d, key: str, period: float):
     return Fourier(math.radians(mean), series[0], series[1], period)
 
 
+PATH_HARMONICS = 40     # at most, in a warm-up path's series
+
+
+def _warmup_path(r: _Reader, th: dict, thorax: tuple, period: float):
+    """thorax.warmup_path: the thorax's path over the warm-up (trajectory.ThoraxPath): for x
+    and z {rate: m/s, cos: [m], sin: [m]}, for pitch_deg the same in deg/s and deg; start:
+    {x, z, pitch_deg}, where it passes at the release (default: the thorax's own)."""
+    from .trajectory import Fourier, ThoraxPath
+
+    key = "thorax.warmup_path"
+    d = r.section(th, key, {"x", "z", "pitch_deg", "start"})
+    st = r.section(d, f"{key}.start", {"x", "z", "pitch_deg"}, required=False)
+    start = (r.num(st, f"{key}.start.x", default=thorax[0], lo=-1e3, hi=1e3),
+             r.num(st, f"{key}.start.z", default=thorax[1], lo=-1e3, hi=1e3),
+             math.radians(r.num(st, f"{key}.start.pitch_deg",
+                                default=math.degrees(thorax[2]), lo=-180.0, hi=180.0)))
+    rates, series = [], []
+    for name, scale in (("x", 1.0), ("z", 1.0), ("pitch_deg", math.pi / 180.0)):
+        c = r.section(d, f"{key}.{name}", {"rate", "cos", "sin"}, required=False)
+        rates.append(scale * r.num(c, f"{key}.{name}.rate", default=0.0, lo=-1e4, hi=1e4))
+        parts = []
+        for part in ("cos", "sin"):
+            v = c.get(part, [])
+            if not isinstance(v, list) or len(v) > PATH_HARMONICS:
+                r.fail(f"{key}.{name}.{part}", f"expected a list of at most {PATH_HARMONICS} "
+                                               "amplitudes (harmonics 1, 2, ...)")
+            parts.append(tuple(scale * r.num({f"{part}[{i}]": x}, f"{key}.{name}.{part}[{i}]",
+                                             lo=-1e3, hi=1e3) for i, x in enumerate(v)))
+        series.append(Fourier(0.0, parts[0], parts[1], period))
+    return ThoraxPath(start, tuple(rates), tuple(series))
+
+
 def _parse_butterfly(data: dict, r: _Reader):
     from . import butterfly, multibody
     from .flight import JOINTS, ButterflyScene
 
     r.only(data, "", {"name", "model", "preset", "mode", "fluid", "body", "wing", "kinematics",
-                      "thorax", "time", "wake", "arch", "loads", "torsion", "output"})
+                      "thorax", "time", "wake", "arch", "loads", "torsion", "output",
+                      "search"})
     name = _name(data, r)
     arch = r.choice(data, "arch", ("cpu", "gpu"), default="cpu")
     preset = r.choice(data, "preset", ("parantica_sita",), default="parantica_sita")
@@ -454,14 +487,18 @@ def _parse_butterfly(data: dict, r: _Reader):
         if k not in JOINTS:
             r.fail(f"kinematics.joints.{k}", f"unknown joint (expected one of: {', '.join(JOINTS)})")
     joints = {j: _fourier(r, jd.get(j, {}), f"kinematics.joints.{j}", period) for j in JOINTS}
-    th = r.section(data, "thorax", {"x", "z", "pitch_deg", "xd", "zd", "pitch_rate_deg"},
-                   required=False)
+    th = r.section(data, "thorax", {"x", "z", "pitch_deg", "xd", "zd", "pitch_rate_deg",
+                                    "warmup_path"}, required=False)
     thorax = (r.num(th, "thorax.x", default=0.0, lo=-1e3, hi=1e3),
               r.num(th, "thorax.z", default=0.0, lo=-1e3, hi=1e3),
               math.radians(r.num(th, "thorax.pitch_deg", default=0.0, lo=-180.0, hi=180.0)))
     rates = (r.num(th, "thorax.xd", default=0.0, lo=-1e3, hi=1e3),
              r.num(th, "thorax.zd", default=0.0, lo=-1e3, hi=1e3),
              math.radians(r.num(th, "thorax.pitch_rate_deg", default=0.0, lo=-1e6, hi=1e6)))
+    path = _warmup_path(r, th, thorax, period) if "warmup_path" in th else None
+    if path is not None and mode != "free":
+        r.fail("thorax.warmup_path", "only in free flight (mode: free): a tethered thorax is "
+                                     "held still")
     tm = r.section(data, "time", {"steps_per_period", "periods", "warmup_periods"},
                    required=False)
     spp = r.num(tm, "time.steps_per_period", default=1000, lo=1, integer=True)
@@ -500,7 +537,11 @@ def _parse_butterfly(data: dict, r: _Reader):
         spacing=spacing, density=rho, speed=speed, viscosity=nu, joints=joints, period=period,
         steps_per_period=spp, periods=periods, warmup_periods=warm, shed_per_period=shed,
         wake_periods=wake_periods, core_radius=core, shed_offset=offset, thorax=thorax,
-        thorax_rates=rates, arch=arch, raw=data, vortex=vortex)
+        thorax_rates=rates, arch=arch, raw=data, vortex=vortex, warmup_path=path)
+    if "search" in data:              # read by trim; checked here so that run finds a typo
+        from .studies.periodic import parse_search
+
+        parse_search(data, r.file)
     if "torsion" in data:
         sc = dataclasses.replace(sc, torsion=_torsion(r, data, sc, preset))
     opts = _output(r, data, periods * period, sc.dt)
@@ -618,7 +659,7 @@ def _same_flight(sc, preset: str) -> dict:
             "fluid": (sc.density, sc.speed, sc.viscosity),
             "body": tuple((k.mass, k.inertia.tobytes()) for k in (m.thorax, m.abdomen, m.wing))
             + (m.g,), "panels": (sc.nc, sc.ns, sc.spacing),
-            "thorax": (sc.thorax, sc.thorax_rates),
+            "thorax": (sc.thorax, sc.thorax_rates), "warm-up path": sc.warmup_path,
             "wake": (sc.shed_per_period, sc.wake_periods, sc.core_radius, sc.shed_offset),
             "vortex model": sc.vortex}
 
@@ -629,11 +670,12 @@ def _torsion(r: _Reader, data: dict, sc, preset: str):
     from . import torsion as tmod
 
     t = r.section(data, "torsion", {"stiffness", "damping_ratio", "feedforward",
-                                    "initial_offset_deg"})
+                                    "initial_offset_deg", "initial_rate_deg"})
     K = r.num(t, "torsion.stiffness", default=6.0e-4, lo=0.0, lo_open=True, hi=1e3)
     zeta = r.num(t, "torsion.damping_ratio", default=0.7, lo=0.0, hi=100.0)
     offset = math.radians(r.num(t, "torsion.initial_offset_deg", default=0.0, lo=-90.0,
                                 hi=90.0))
+    rate = math.radians(r.num(t, "torsion.initial_rate_deg", default=0.0, lo=-1e6, hi=1e6))
     ff = t.get("feedforward", "rigid")
     table, source = (), ""
     if isinstance(ff, dict):
@@ -651,7 +693,7 @@ def _torsion(r: _Reader, data: dict, sc, preset: str):
     inertia = tmod.feathering_inertia(sc.model.wing)
     return tmod.Torsion(stiffness=K, damping=tmod.damping_coefficient(K, zeta, inertia),
                         inertia=inertia, damping_ratio=zeta, feedforward=ff,
-                        initial_offset=offset,
+                        initial_offset=offset, initial_rate=rate,
                         added_inertia=tmod.added_inertia_strip(sc.planform, sc.density),
                         ff_table=table, ff_source=source)
 

@@ -29,7 +29,8 @@ class Torsion:
     feathering axis, kg m^2 (pose independent). damping_ratio: the scene's zeta (in vacuum).
     feedforward: "rigid" | "inertial" | "none"; ff_table: for "rigid", the torque tau_ff
     (N m) at the m steps of one period, t = k T / m, k = 0 .. m-1, repeated every period.
-    initial_offset: e at the start of the recording, rad. added_inertia: the strip-theory
+    initial_offset, initial_rate: e and e_d at the start of the recording, rad and rad/s
+    (the warm-up holds the wing at theta_d + initial_offset). added_inertia: the strip-theory
     estimate of the air's added inertia about the axis, kg m^2.
     """
 
@@ -42,6 +43,7 @@ class Torsion:
     added_inertia: float
     ff_table: tuple = ()
     ff_source: str = ""
+    initial_rate: float = 0.0      # e_d at the start of the recording, rad/s
 
     @property
     def natural_frequency(self) -> float:
@@ -80,7 +82,8 @@ class Torsion:
                 "natural_frequency_in_air_hz": wn / math.sqrt(1.0 + r) / (2.0 * math.pi),
                 "damping_ratio_in_air": self.damping_ratio / math.sqrt(1.0 + r),
                 "feedforward": self.feedforward, "feedforward_from": self.ff_source or None,
-                "initial_offset_deg": math.degrees(self.initial_offset)}
+                "initial_offset_deg": math.degrees(self.initial_offset),
+                "initial_rate_deg": math.degrees(self.initial_rate)}
 
 
 def feathering_inertia(wing_link) -> float:

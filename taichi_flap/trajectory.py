@@ -87,3 +87,51 @@ def fit(fn, period: float, harmonics: int, n: int = 4096) -> Fourier:
     F = np.fft.rfft(y) / n
     return Fourier(float(F[0].real), tuple(2.0 * F[1:harmonics + 1].real),
                    tuple(-2.0 * F[1:harmonics + 1].imag), period)
+
+
+@dataclass(frozen=True)
+class ThoraxPath:
+    """A prescribed thorax path in I over the warm-up periods (t <= 0, the release at t = 0):
+    for each of (x m, z m, th_t rad), q(t) = start + rate t + F(t) - F(0), with F a
+    zero-mean Fourier series of the motion's period. The path passes through ``start`` at
+    the release and moves on by rate T each period, so a path fitted to one period of a
+    flight (``fit_path``) repeats that period with its drift: a warm-up on it sheds the wake
+    that the flight itself would have left behind it.
+
+    start: (3,) (x, z, th_t) at t = 0; rate: (3,) m/s, m/s, rad/s; series: three Fourier
+    (their means unused)."""
+
+    start: tuple[float, float, float]
+    rate: tuple[float, float, float]
+    series: tuple[Fourier, Fourier, Fourier]
+
+    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(q (3,), qd (3,)) of (x, z, th_t) at t: m, rad and m/s, rad/s."""
+        q, qd = np.array(self.start, float), np.array(self.rate, float)
+        q += qd * t
+        for i, f in enumerate(self.series):
+            v, vd, _ = f(t)
+            q[i] += v - f(0.0)[0]
+            qd[i] += vd
+        return q, qd
+
+
+def fit_path(t: np.ndarray, q: np.ndarray, period: float, harmonics: int) -> ThoraxPath:
+    """The ThoraxPath through one flown period: t (m+1,) from 0 to the period in equal steps,
+    q (3, m+1) the thorax's (x, z, th_t) at those times. The rate is the period's mean
+    (q(T) - q(0)) / T; the drift-free remainder, zero at both ends, is fitted by its first
+    ``harmonics`` Fourier terms (the discrete transform of its m samples: a least-squares
+    fit)."""
+    t = np.asarray(t, float)
+    q = np.asarray(q, float)
+    m = t.size - 1
+    start = q[:, 0]
+    rate = (q[:, -1] - q[:, 0]) / period
+    rest = q[:, :m] - start[:, None] - np.multiply.outer(rate, t[:m])
+    series = []
+    for row in rest:
+        F = np.fft.rfft(row) / m
+        k = min(harmonics, F.size - 1)
+        series.append(Fourier(0.0, tuple((2.0 * F[1:k + 1].real).tolist()),
+                              tuple((-2.0 * F[1:k + 1].imag).tolist()), period))
+    return ThoraxPath(tuple(start.tolist()), tuple(rate.tolist()), tuple(series))

@@ -134,3 +134,35 @@ def write_convergence_figure(path, doc: dict) -> None:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100)
     atomic_write(path, buf.getvalue())
+
+
+def write_search_figure(path, rounds, start, found) -> None:
+    """search.png: left, J at each iteration's point (log y), the rounds one after another;
+    right, the joint angles over one period of the found scene (solid) beside the starting
+    guess (dashed), like Fig. 8 (b)-(c). rounds: the summary's round blocks (their
+    "history"); start, found: butterfly scenes."""
+    from ..plots import plt, save_png
+    from ..trajectory import Stacked
+
+    fig, ax = plt.subplots(1, 2, figsize=(11.0, 4.2))
+    k0 = 0
+    for r in rounds:
+        h = r["history"]
+        if h:
+            ax[0].semilogy(np.arange(k0, k0 + len(h)), h, "o-", ms=3, lw=1.0,
+                           label=f"round {r['round']} ({r['warmup']})")
+            k0 += len(h)
+    ax[0].set_xlabel("iteration (all rounds)")
+    ax[0].set_ylabel("J, eq. (6)")
+    ax[0].legend(fontsize=8)
+    t = np.linspace(0.0, found.period, 400)
+    for name, colour in (("beta", "C0"), ("th_a", "C1"), ("th", "C2"), ("eta", "C3")):
+        for sc, style, label in ((found, "-", name), (start, "--", None)):
+            angle = Stacked([sc.joints[name]]).angles(t)[0]
+            ax[1].plot(t, np.degrees(angle), style, color=colour, lw=1.2, label=label)
+    ax[1].set_xlabel("t, s")
+    ax[1].set_ylabel("joint angle, deg (solid found, dashed start)")
+    ax[1].legend(fontsize=8)
+    fig.suptitle("the periodic-orbit search: cost and joint trajectories (like Fig. 8)")
+    fig.tight_layout()
+    save_png(fig, path)

@@ -11,10 +11,12 @@ Executors: anything with ``submit(fn, *args)`` returning a ``concurrent.futures.
 object (``result()``, ``exception()``) and an ``as_completed(futures)`` iterator.
 :class:`ProcessPool` (the default: ``concurrent.futures.ProcessPoolExecutor`` with the
 'spawn' start method, since Taichi does not survive fork) and :class:`InProcess` (one
-worker: runs in this process). A ``--scheduler ADDRESS`` option (Dask distributed, planned)
-needs only a small wrapper with the same two calls: ``submit`` -> ``client.submit(fn, *args,
-pure=False)``, ``as_completed`` -> ``distributed.as_completed``; the scene travels with the
-call, and the level folders must then be on a file system that the workers share.
+worker: runs in this process) and :class:`DaskCluster` (``--scheduler ADDRESS``: an
+existing Dask distributed cluster, ``client.submit(fn, *args, pure=False)`` and
+``distributed.as_completed``). The scene travels with the call; on a cluster the output
+folders must be on a file system that the workers share, and each worker process should run
+one task at a time (``dask worker ADDRESS --nthreads 1``: Taichi runs one kernel at a time
+per process) with TAICHI_FLAP_THREADS set to its share of the machine's cores.
 """
 from __future__ import annotations
 
@@ -174,6 +176,45 @@ class InProcess:
 
     def close(self, cancel: bool = False):
         pass
+
+
+class DaskCluster:
+    """The workers of an existing Dask distributed scheduler at ``address`` (e.g.
+    tcp://host:8786), or of a ``distributed.LocalCluster`` object."""
+
+    threads = None               # each worker's TAICHI_FLAP_THREADS is the cluster's business
+
+    def __init__(self, address):
+        try:
+            from distributed import Client
+        except ImportError:
+            raise RuntimeError("--scheduler needs Dask distributed: pip install "
+                               "'taichi_flap[cluster]'") from None
+        self.client = Client(address, timeout="20s")
+        self.workers = max(1, len(self.client.scheduler_info().get("workers", {})))
+
+    def submit(self, fn, *args):
+        return self.client.submit(fn, *args, pure=False)
+
+    @staticmethod
+    def as_completed(futures):
+        from distributed import as_completed
+
+        return as_completed(futures)
+
+    def close(self, cancel: bool = False):
+        self.client.close()
+
+
+def executor_for(workers: int | None, scheduler: str | None = None, jobs: int | None = None):
+    """The executor a command asked for: a Dask cluster for --scheduler, one process for
+    --workers 1, else a process pool of --workers (default: the CPU count, at most jobs)."""
+    if scheduler:
+        return DaskCluster(scheduler)
+    n = workers or default_workers()
+    if jobs is not None:
+        n = min(n, jobs)
+    return InProcess() if n <= 1 else ProcessPool(n)
 
 
 def default_workers() -> int:

@@ -1,0 +1,278 @@
+"""A search for a periodic orbit as a bounded nonlinear least-squares problem, with its
+finite-difference Jacobian evaluated in parallel and every evaluation logged (resumable).
+
+Owns the generic machinery of section 3.1: parameters scaled to [0, 1] by their bounds,
+SciPy's trust-region least squares ('trf') on a residual vector whose squared norm is the
+cost, forward-difference Jacobian columns submitted together to an executor
+(taichi_flap.studies.runner: a process pool, one process, or a Dask cluster), and the log
+``search.csv`` (one row per evaluation) from which an interrupted search resumes: a search
+started again replays the same deterministic iterations, taking every evaluation already in
+the log instead of running it. Knows nothing of butterflies (taichi_flap.studies.periodic
+builds the problem) or of Taichi.
+
+Why least squares and not a quasi-Newton minimiser of J: near a periodic orbit the cost is
+a sum of squares that vanish together, so Gauss-Newton steps converge in a few iterations
+from one Jacobian each (n + 1 evaluations), whereas BFGS would build its Hessian from many
+gradients at the same price each.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+LOG = "search.csv"
+FAILED = 1.0e3          # each residual of a failed evaluation: the trust region shrinks
+
+
+@dataclass(frozen=True)
+class Problem:
+    """What a search needs.
+
+    names: the parameters (n,); lower, upper: their bounds (n,), in their own units; start:
+    the starting guess (n,). job(w) builds, in this process, the picklable argument of
+    evaluate(job) (a module-level function, run by a worker) that returns the outputs (a
+    dict of numbers, with "error": None or a message). residuals(outputs) -> (m,) whose
+    squared norm is the cost, size: m. outputs: the keys of the outputs to log. fd_step: the
+    forward-difference step, a fraction of each parameter's range. converged(outputs):
+    True stops the search there (e.g. every residual within its tolerance)."""
+
+    names: tuple
+    lower: np.ndarray
+    upper: np.ndarray
+    start: np.ndarray
+    job: Callable[[np.ndarray], Any]
+    evaluate: Callable[[Any], dict]
+    residuals: Callable[[dict], np.ndarray]
+    size: int
+    outputs: tuple
+    fd_step: float = 1.0e-3
+    converged: Callable[[dict], bool] | None = None
+
+    def w(self, u: np.ndarray) -> np.ndarray:
+        return self.lower + np.asarray(u, float) * (self.upper - self.lower)
+
+    def u(self, w: np.ndarray) -> np.ndarray:
+        return (np.asarray(w, float) - self.lower) / (self.upper - self.lower)
+
+
+@dataclass
+class Evaluation:
+    index: int
+    round: int
+    kind: str               # "point" (a trial point) or "fd" (a Jacobian column)
+    u: tuple
+    outputs: dict
+    wall_s: float
+    resumed: bool = False
+
+
+class Log:
+    """search.csv: eval, round, kind, u.<name> (the scaled parameters, exact: the key of a
+    resumed evaluation), <name> (in the parameters' units), the outputs, J, wall_s."""
+
+    def __init__(self, path: Path | None, names, outputs):
+        self.path, self.names, self.outputs = path, tuple(names), tuple(outputs)
+        self.header = (["eval", "round", "kind"] + [f"u.{n}" for n in self.names]
+                       + list(self.names) + list(self.outputs) + ["error", "J", "wall_s"])
+        self.rows: list[Evaluation] = []
+        self.known: dict = {}
+        if path is not None and path.exists():
+            self._read()
+
+    def _read(self):
+        with open(self.path, newline="") as fh:
+            reader = csv.reader(fh)
+            head = next(reader, None)
+            if head != self.header:
+                raise ValueError(f"{self.path}: the log of another search (its columns differ);"
+                                 " give another output folder")
+            for row in reader:
+                if len(row) != len(self.header):
+                    break                      # a torn last line: run that evaluation again
+                d = dict(zip(self.header, row))
+                u = tuple(float(d[f"u.{n}"]) for n in self.names)
+                out = {k: float(d[k]) if d[k] != "" else math.nan for k in self.outputs}
+                out["error"] = d["error"] or None
+                ev = Evaluation(int(d["eval"]), int(d["round"]), d["kind"], u, out,
+                                float(d["wall_s"]), resumed=True)
+                self.known[(ev.round, u)] = ev
+
+    def add(self, ev: Evaluation, w, J: float):
+        self.rows.append(ev)
+        self.known[(ev.round, ev.u)] = ev
+        if self.path is None:
+            return
+        new = not self.path.exists() or self.path.stat().st_size == 0
+        buf = io.StringIO()
+        wr = csv.writer(buf, lineterminator="\n")
+        if new:
+            wr.writerow(self.header)
+        wr.writerow([ev.index, ev.round, ev.kind] + [repr(float(x)) for x in ev.u]
+                    + [repr(float(x)) for x in w]
+                    + [_cell(ev.outputs.get(k)) for k in self.outputs]
+                    + [ev.outputs.get("error") or "", repr(float(J)), f"{ev.wall_s:.3f}"])
+        # one appended line per evaluation, flushed: an interrupt loses at most the ones
+        # still running
+        with open(self.path, "a", newline="") as fh:
+            fh.write(buf.getvalue())
+            fh.flush()
+            os.fsync(fh.fileno())
+
+
+def _cell(v) -> str:
+    if v is None:
+        return ""
+    return repr(float(v))
+
+
+@dataclass
+class Outcome:
+    """A search's end: the best evaluation (least J), its parameters w and residuals, J,
+    the iterations (Jacobians), the evaluations (run and resumed), why it stopped and the
+    J of each iteration's point."""
+
+    best: Evaluation
+    w: np.ndarray
+    residuals: np.ndarray
+    J: float
+    iterations: int
+    evaluations: int
+    resumed: int
+    status: str
+    history: list = field(default_factory=list)
+
+
+class _Stop(Exception):
+    pass
+
+
+class Search:
+    """One round of a search (round: a label that keys its evaluations in the log)."""
+
+    def __init__(self, problem: Problem, executor, log: Log, round_: int = 0,
+                 progress: Callable[[str], None] | None = None):
+        self.p, self.ex, self.log, self.round = problem, executor, log, round_
+        self.progress = progress
+        self.t0 = time.perf_counter()
+        self.iterations = 0
+        self.history: list = []
+        self.best: Evaluation | None = None
+        self.best_J = math.inf
+        self.seen: set = set()          # the distinct evaluations used
+        self.from_log: set = set()      # those of them found in the log
+
+    @property
+    def count(self) -> int:
+        return len(self.seen)
+
+    @property
+    def resumed(self) -> int:
+        return len(self.from_log)
+
+    def J(self, outputs: dict) -> float:
+        return float(np.sum(self.residual(outputs) ** 2))
+
+    def residual(self, outputs: dict) -> np.ndarray:
+        if outputs.get("error"):
+            return np.full(self.p.size, FAILED)
+        r = np.asarray(self.p.residuals(outputs), float)
+        return np.where(np.isfinite(r), r, FAILED)
+
+    def evaluate(self, points, kinds) -> list[Evaluation]:
+        """Evaluations at the scaled points (k, n), from the log or run all at once."""
+        out: list = [None] * len(points)
+        todo = {}
+        for i, u in enumerate(points):
+            key = (self.round, tuple(float(x) for x in u))
+            ev = self.log.known.get(key)
+            self.seen.add(key)
+            if ev is not None:
+                out[i] = ev
+                if ev.resumed:
+                    self.from_log.add(key)
+            elif key in todo.values():
+                continue
+            else:
+                fut = self.ex.submit(_timed, self.p.evaluate, self.p.job(self.p.w(u)))
+                todo[fut] = key
+        for fut in self.ex.as_completed(list(todo)):
+            key = todo[fut]
+            try:
+                outputs, wall = fut.result()
+            except Exception as exc:  # noqa: BLE001 - one evaluation's failure
+                outputs, wall = {"error": f"{type(exc).__name__}: {exc}"}, 0.0
+            i = next(j for j, u in enumerate(points)
+                     if tuple(float(x) for x in u) == key[1])
+            ev = Evaluation(len(self.log.known), self.round, kinds[i], key[1], outputs, wall)
+            self.log.add(ev, self.p.w(np.array(key[1])), self.J(outputs))
+            out[i] = ev
+        for i, u in enumerate(points):      # duplicates of one point
+            if out[i] is None:
+                out[i] = self.log.known[(self.round, tuple(float(x) for x in u))]
+        for ev in out:
+            J = self.J(ev.outputs)
+            if J < self.best_J:
+                self.best, self.best_J = ev, J
+        return out
+
+    def fun(self, u):
+        ev = self.evaluate([np.asarray(u, float)], ["point"])[0]
+        if self.p.converged is not None and not ev.outputs.get("error") \
+                and self.p.converged(ev.outputs):
+            raise _Stop
+        return self.residual(ev.outputs)
+
+    def jac(self, u):
+        u = np.asarray(u, float)
+        h = self.p.fd_step
+        steps = np.where(u + h <= 1.0, h, -h)      # stay inside the bounds
+        pts = [u.copy() for _ in u]
+        for j, pt in enumerate(pts):
+            pt[j] += steps[j]
+        r0 = self.fun(u)
+        evs = self.evaluate(pts, ["fd"] * len(pts))
+        cols = [(self.residual(ev.outputs) - r0) / steps[j] for j, ev in enumerate(evs)]
+        self.iterations += 1
+        J0 = float(r0 @ r0)
+        self.history.append(J0)
+        if self.progress:
+            self.progress(self.line(J0))
+        return np.column_stack(cols)
+
+    def line(self, J0: float) -> str:
+        return (f"round {self.round} iteration {self.iterations}: J = {J0:.4e} "
+                f"({self.count} evaluations, {self.resumed} from the log, "
+                f"{time.perf_counter() - self.t0:.0f} s)")
+
+    def run(self, u0, max_evaluations: int) -> Outcome:
+        from scipy.optimize import least_squares
+
+        u0 = np.clip(np.asarray(u0, float), 0.0, 1.0)
+        status = "stopped"
+        try:
+            res = least_squares(self.fun, u0, jac=self.jac, bounds=(0.0, 1.0), method="trf",
+                                x_scale=1.0, ftol=1e-10, xtol=1e-10,
+                                # SciPy counts the trial points; each accepted one costs n more
+                                max_nfev=max(2, max_evaluations // (u0.size + 1)),
+                                gtol=1e-10)
+            status = res.message
+        except _Stop:
+            status = "converged: every residual within its tolerance"
+        best = self.best
+        return Outcome(best, self.p.w(np.array(best.u)), self.residual(best.outputs),
+                       self.best_J, self.iterations, self.count, self.resumed, status,
+                       list(self.history))
+
+
+def _timed(fn, job):
+    t0 = time.perf_counter()
+    out = fn(job)
+    return out, time.perf_counter() - t0
