@@ -49,4 +49,5 @@ search:
   thorax: {pitch_deg: [-40.0, 80.0], xd: [0.2, 3.0], zd: [-1.5, 1.5],
            pitch_rate_deg: [-3000.0, 3000.0]}
   evaluations: 100
-  rounds: 3
+  # one periodic round: its best starts the second trim (scenes/periodic_flight_stage1.yaml)
+  rounds: 1

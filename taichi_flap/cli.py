@@ -528,10 +528,14 @@ def _trim(args) -> int:
         print(f"interrupted: {outdir / 'search.csv'} keeps the evaluations done; the same "
               "command resumes", file=sys.stderr)
         return 130
-    except ValueError as exc:          # the folder's log is another search's
+    except (ValueError, SceneError) as exc:      # another search's log; a bad found scene
         executor.close(cancel=True)
         print(f"error: {str(exc)[:300]}", file=sys.stderr)
         return 2
+    except RuntimeError as exc:        # a flight of the search that failed when flown again
+        executor.close(cancel=True)
+        print(f"error: {str(exc)[:300]}", file=sys.stderr)
+        return 1
     except OSError as exc:
         executor.close(cancel=True)
         print(f"error: cannot write the search to {outdir}: {exc.strerror or exc}",
@@ -629,14 +633,19 @@ def _converge(args) -> int:
             from .studies import runner
 
             executor = runner.DaskCluster(args.scheduler)
+    except (RuntimeError, OSError, ValueError) as exc:
+        print(f"error: cannot reach the scheduler {args.scheduler}: {str(exc)[:200]}",
+              file=sys.stderr)
+        return 2
+    try:
         return study.execute(plan, workers=args.workers, quiet=args.quiet, executor=executor)
-    except (RuntimeError, OSError) as exc:
-        if not isinstance(exc, OSError):
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
+    except OSError as exc:
         print(f"error: cannot write the study to {plan.outdir}: {exc.strerror or exc}",
               file=sys.stderr)
         return 2
+    finally:
+        if executor is not None:
+            executor.close()
 
 
 if __name__ == "__main__":

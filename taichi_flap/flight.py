@@ -270,8 +270,9 @@ def sensor(last) -> tuple[np.ndarray, np.ndarray]:
 
 def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         recorder=None, hold: bool = False) -> FlightRun:
-    """Warm-up periods (thorax held at its starting state moving with its starting velocity,
-    joints on their trajectories, so that the wake forms), then the recorded periods: the
+    """Warm-up periods (thorax held: moving with its starting velocity from its starting
+    state, or on the scene's warm-up path; joints on their trajectories, so that the wake
+    forms), then the recorded periods: the
     thorax stays held when tethered and is released in free flight, and a passive torsion
     wing's feathering joint is released, at theta_d + initial_offset with e_d =
     initial_rate (the scene's torsion block).
@@ -324,8 +325,8 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     q[:3], qd[:3] = held_thorax(sc, -n_warm * dt)       # where the warm-up starts
     if tors is not None:
         # the warm-up holds the wing at theta_d + offset, so that the release is no jump of
-        # the geometry (the lattice would read one as an impulse through its dG/dt)
-        q[mb.TH] = tors.initial_offset
+        # the geometry (a jump would go through Coupled.rebase)
+        q[mb.TH] = tors.held_offset
     error = None
     done = 0
     total = n_warm + n_rec
@@ -341,12 +342,14 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         free = free_rec if recording else np.zeros(mb.NQ, bool)
         if not free[:3].any():
             q[:3], qd[:3] = held_thorax(sc, t)
-        elif n == n_warm:
-            # the release: the recording starts at the scene's thorax state
+        if n == n_warm and free.any():
+            # the release: the recording starts at the scene's state (a free thorax's, a
+            # torsion wing's twist and its rate)
             held = (q.copy(), qd.copy())
-            q[:3], qd[:3] = sc.thorax, sc.thorax_rates
+            if free[:3].any():
+                q[:3], qd[:3] = sc.thorax, sc.thorax_rates
             if tors is not None:
-                qd[mb.TH] = tors.initial_rate
+                q[mb.TH], qd[mb.TH] = tors.initial_offset, tors.initial_rate
             if not (np.array_equal(q, held[0]) and np.array_equal(qd, held[1])):
                 try:
                     cp.rebase(t, held, (q, qd))

@@ -29,8 +29,9 @@ class Torsion:
     feathering axis, kg m^2 (pose independent). damping_ratio: the scene's zeta (in vacuum).
     feedforward: "rigid" | "inertial" | "none"; ff_table: for "rigid", the torque tau_ff
     (N m) at the m steps of one period, t = k T / m, k = 0 .. m-1, repeated every period.
-    initial_offset, initial_rate: e and e_d at the start of the recording, rad and rad/s
-    (the warm-up holds the wing at theta_d + initial_offset). added_inertia: the strip-theory
+    initial_offset, initial_rate: e and e_d at the start of the recording, rad and rad/s;
+    the warm-up holds the wing at theta_d + warmup_offset (by default initial_offset), still.
+    added_inertia: the strip-theory
     estimate of the air's added inertia about the axis, kg m^2.
     """
 
@@ -44,6 +45,12 @@ class Torsion:
     ff_table: tuple = ()
     ff_source: str = ""
     initial_rate: float = 0.0      # e_d at the start of the recording, rad/s
+    warmup_offset: float | None = None   # e through the warm-up, rad (None: initial_offset)
+
+    @property
+    def held_offset(self) -> float:
+        """The twist the warm-up holds, rad: the release jumps from it to initial_offset."""
+        return self.initial_offset if self.warmup_offset is None else self.warmup_offset
 
     @property
     def natural_frequency(self) -> float:

@@ -131,7 +131,7 @@ def fit_path(t: np.ndarray, q: np.ndarray, period: float, harmonics: int) -> Tho
     series = []
     for row in rest:
         F = np.fft.rfft(row) / m
-        k = min(harmonics, F.size - 1)
+        k = min(harmonics, (m - 1) // 2)      # below the Nyquist frequency
         series.append(Fourier(0.0, tuple((2.0 * F[1:k + 1].real).tolist()),
                               tuple((-2.0 * F[1:k + 1].imag).tolist()), period))
     return ThoraxPath(tuple(start.tolist()), tuple(rate.tolist()), tuple(series))

@@ -183,3 +183,11 @@ def test_the_shipped_orbit_repeats_its_state_after_a_period():
     for s, tol in periodic.TOLERANCE.items():
         assert abs(out[f"end.{s}"] - out[f"start.{s}"]) < tol, s
     assert out["dx"] / sc.period > 0.5
+
+
+def test_floquet_needs_a_scene_that_warms_up_on_its_orbit(capsys):
+    """The period map perturbs the body in the orbit's own wake: a scene without
+    thorax.warmup_path is refused in one line (exit 2)."""
+    assert cli.main(["floquet", str(FREE), "--workers", "1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "warmup_path" in err

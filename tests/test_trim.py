@@ -134,10 +134,33 @@ def test_a_failed_evaluation_shrinks_the_step_instead_of_stopping():
 
 
 def test_the_log_of_another_search_is_refused(tmp_path):
+    """Another problem's log (other columns, or another scene, bounds or step: its
+    signature) is refused rather than replayed."""
     path = tmp_path / trim.LOG
-    path.write_text("eval,round,kind,u.a\n")
+    p = problem(orbit_start())
+    log = trim.Log(path, p.names, p.outputs, signature="scene A")
+    trim.Search(p, runner.InProcess(), log).run(p.u(p.start), 10)
     with pytest.raises(ValueError, match="another search"):
-        trim.Log(path, ("x", "v"), ())
+        trim.Log(path, p.names, p.outputs, signature="scene B")
+    with pytest.raises(ValueError, match="another search"):
+        trim.Log(path, ("x", "w"), p.outputs, signature="scene A")
+
+
+def test_a_torn_last_row_is_cut_off_and_run_again(tmp_path):
+    """A kill in the middle of a row's write: the resumed log keeps the complete rows,
+    cuts the torn one, and the next row starts on a line of its own."""
+    path = tmp_path / trim.LOG
+    p = problem(orbit_start() * 1.2)
+    trim.Search(p, runner.InProcess(), trim.Log(path, p.names, p.outputs)).run(p.u(p.start), 9)
+    complete = path.read_text()
+    n = len(complete.splitlines()) - 1
+    with open(path, "a") as fh:
+        fh.write("99,0,,point,0.5,0.")             # torn: no newline, too few cells
+    log = trim.Log(path, p.names, p.outputs)
+    assert len(log.known) == n and path.read_text() == complete
+    res = trim.Search(p, runner.InProcess(), log).run(p.u(p.start), 60)
+    assert res.resumed == n
+    assert len(trim.Log(path, p.names, p.outputs).known) == res.evaluations
 
 
 def test_dask_cluster_runs_the_same_search():

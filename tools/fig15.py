@@ -67,13 +67,19 @@ def departure(cols, table, ref, T: float, limit_z: float) -> dict:
     dz = np.abs(table[:, idx["z"]] - z_o)
     dp = np.abs(table[:, idx["th_t"]] - p_o)
     off = np.nonzero((dz > limit_z) | (dp > PITCH_LIMIT))[0]
+    # how the deviation grows before any departure: its largest in each period
+    n = int(np.ceil(t[-1] / T - 1e-9))
+    per = [math.degrees(float(dp[(t >= k * T) & (t < (k + 1) * T + 1e-12)].max()))
+           for k in range(n)]
     if off.size == 0:
         return {"departed": False, "periods_on_orbit": float(t[-1] / T),
-                "max_dz_m": float(dz.max()), "max_dpitch_deg": math.degrees(dp.max())}
+                "max_dz_m": float(dz.max()), "max_dpitch_deg": math.degrees(dp.max()),
+                "max_dpitch_deg_per_period": per}
     k = int(off[0])
     return {"departed": True, "t_departure_s": float(t[k]), "periods_on_orbit": float(t[k] / T),
             "by": "pitch" if dp[k] > PITCH_LIMIT else "height",
-            "max_dz_m": float(dz[:k + 1].max()), "max_dpitch_deg": math.degrees(dp[:k + 1].max())}
+            "max_dz_m": float(dz[:k + 1].max()), "max_dpitch_deg": math.degrees(dp[:k + 1].max()),
+            "max_dpitch_deg_per_period": per}
 
 
 def main(argv=None) -> int:
@@ -93,8 +99,7 @@ def main(argv=None) -> int:
     T = sc.period
     y_tip = sc.planform.semispan + abs(sc.model.joint_W[1])
     cases = {"rigid": args.rigid, "torsion": args.torsion}
-    ex = runner.ProcessPool(args.workers, threads=max(1, (__import__("os").cpu_count() or 1)
-                                                      // args.workers))
+    ex = runner.ProcessPool(args.workers)
     futs = {ex.submit(_fly, p, args.periods, str(out / k), ex.threads): k
             for k, p in cases.items()}
     runs = {}
@@ -112,6 +117,8 @@ def main(argv=None) -> int:
         doc[k] = d
         by = d.get("by", "-") if d["departed"] else "never"
         print(f"{k:<9} {d['periods_on_orbit']:>21.2f} {by:>11} {wall:>8.0f}  {PAPER[k]}")
+        print("  largest pitch deviation from the orbit in each period, deg: "
+              + ", ".join(f"{x:.2f}" for x in d["max_dpitch_deg_per_period"]))
     labels = [("rigid wing", *runs["rigid"][:2]), ("passive torsion", *runs["torsion"][:2])]
     plots.write_comparison(out / "fig15.png", labels)
     _window(out / "fig15_window.png", labels)

@@ -40,18 +40,21 @@ def central_jacobian(executor, evaluate: Callable[[Any], Any], job: Callable[[np
     return M, results
 
 
-def multipliers(M: np.ndarray, names=None) -> list[dict]:
-    """The eigenvalues of M, largest modulus first, each with its unit eigenvector (the
-    largest component real and positive), as JSON: {"mu": [re, im], "abs" (|mu|, the
+def multipliers(M: np.ndarray, names=None, scales=None) -> list[dict]:
+    """The eigenvalues of M, largest modulus first, each with its eigenvector, as JSON. The
+    vector is given in the states' units but normalised in their scales (k,) (default 1:
+    a unit vector of v / scales, its largest component real and positive), so that its
+    components compare: {"mu": [re, im], "abs" (|mu|, the
     growth per period), "unstable" (|mu| > 1), "vector": {name: [re, im]}}."""
     vals, vecs = np.linalg.eig(np.asarray(M, float))
     order = np.argsort(-np.abs(vals), kind="stable")
     names = list(names) if names is not None else [str(i) for i in range(len(vals))]
     out = []
+    scales = np.ones(len(vals)) if scales is None else np.asarray(scales, float)
     for i in order:
-        v = vecs[:, i]
+        v = vecs[:, i] / scales
         k = int(np.argmax(np.abs(v)))
-        v = v * (abs(v[k]) / v[k]) / np.linalg.norm(v)
+        v = v * (abs(v[k]) / v[k]) / np.linalg.norm(v) * scales
         out.append({"mu": [float(vals[i].real), float(vals[i].imag)],
                     "abs": float(abs(vals[i])), "unstable": bool(abs(vals[i]) > 1.0),
                     "vector": {n: [float(x.real), float(x.imag)] for n, x in zip(names, v)}})

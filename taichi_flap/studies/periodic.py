@@ -63,6 +63,10 @@ JOINTS = ("th_a", "beta", "eta", "th")
 _COEFF = re.compile(r"^(th_a|beta|eta|th)\.(mean|cos([1-9][0-9]?)|sin([1-9][0-9]?))$")
 PATH_HARMONICS = 12
 PERIODS_SHIPPED = 10
+TRANSLATE = "translate"   # a warm-up in level flight at the initial xd, the pitch held
+# round 0 only brings the search near an orbit: the periodic rounds close the rest
+HELD_TOLERANCE = 0.02
+HELD_LOG = "held_trim.csv"
 
 
 @dataclass(frozen=True)
@@ -71,7 +75,8 @@ class SearchSpec:
     coefficient "beta.mean", "th_a.cos1", "th.sin2", ...; thorax: ((key, lo, hi), ...) in
     the thorax block's units (pitch_deg, xd, zd, pitch_rate_deg); weights: q_i by state and
     "energy" (r), dimensionless (module docstring); fd_step: a fraction of each parameter's
-    range; evaluations: at most, per round; rounds: warm-up rounds at most."""
+    range; evaluations: at most, per round; rounds: warm-up rounds at most; held_trim: round
+    0, the trim of the mean forces, first (off for a start already near an orbit)."""
 
     joints: tuple
     thorax: tuple
@@ -79,6 +84,7 @@ class SearchSpec:
     fd_step: float
     evaluations: int
     rounds: int
+    held_trim: bool = True
 
     @property
     def names(self) -> tuple:
@@ -103,7 +109,7 @@ def parse_search(raw: dict, file: str) -> SearchSpec:
         r.fail("mode", "a search needs a free-flight butterfly scene (model: butterfly, "
                        "mode: free)")
     s = r.section(raw, "search", {"joints", "thorax", "weights", "fd_step", "evaluations",
-                                  "rounds"})
+                                  "rounds", "held_trim"})
     joints, thorax = [], []
     for block, out in (("joints", joints), ("thorax", thorax)):
         d = s.get(block, {})
@@ -125,6 +131,8 @@ def parse_search(raw: dict, file: str) -> SearchSpec:
             hi = r.num({"high": v[1]}, f"{key}.high", lo=-1e5, hi=1e5)
             if not lo < hi:
                 r.fail(key, f"expected low < high, got [{lo:g}, {hi:g}]")
+            if k == "pitch_deg" and not -180.0 <= lo < hi <= 180.0:
+                r.fail(key, f"expected bounds within [-180, 180] deg, got [{lo:g}, {hi:g}]")
             out.append((k, lo, hi))
     if not joints and not thorax:
         r.fail("search", "no free parameters (expected search.joints or search.thorax)")
@@ -137,7 +145,8 @@ def parse_search(raw: dict, file: str) -> SearchSpec:
                       fd_step=r.num(s, "search.fd_step", default=1e-3, lo=1e-8, hi=0.1),
                       evaluations=r.num(s, "search.evaluations", default=120, lo=2, hi=100000,
                                         integer=True),
-                      rounds=r.num(s, "search.rounds", default=3, lo=1, hi=20, integer=True))
+                      rounds=r.num(s, "search.rounds", default=3, lo=1, hi=20, integer=True),
+                      held_trim=r.boolean(s, "search.held_trim", True))
 
 
 def start_values(raw: dict, spec: SearchSpec, file: str) -> np.ndarray:
@@ -166,14 +175,16 @@ def start_values(raw: dict, spec: SearchSpec, file: str) -> np.ndarray:
     return np.array([v for _, v, _, _ in w])
 
 
-def scene_with(raw: dict, spec: SearchSpec, w, path: dict | None, periods: int = 1,
-               keep_output: bool = False) -> dict:
+def scene_with(raw: dict, spec: SearchSpec, w, path, periods: int = 1,
+               keep: bool = False) -> dict:
     """The scene mapping with the parameters w (the search's units) set, the warm-up path
-    (a thorax.warmup_path mapping, or None: the scene's own) and the recorded periods."""
+    (a thorax.warmup_path mapping, TRANSLATE, or None: the scene's own) and the recorded
+    periods; keep: with the scene's output and search blocks (the found scene), else
+    without (an evaluation)."""
     out = copy.deepcopy(raw)
-    if not keep_output:
+    if not keep:
         out.pop("output", None)
-    out.pop("search", None)
+        out.pop("search", None)
     joints = out.setdefault("kinematics", {}).setdefault("joints", {})
     for (k, _, _), v in zip(spec.joints, w[:len(spec.joints)]):
         joint, coeff = k.split(".")
@@ -198,9 +209,6 @@ def scene_with(raw: dict, spec: SearchSpec, w, path: dict | None, periods: int =
         th["warmup_path"] = path
     out.setdefault("time", {})["periods"] = periods
     return out
-
-
-TRANSLATE = "translate"
 
 
 def path_mapping(p) -> dict:
@@ -230,8 +238,10 @@ def evaluate(job) -> dict:
     SI, with the twist e, e_d of a torsion wing, and the energy terms of the period (J):
     W_joints, delta_E, loss = W_joints - delta_E. job: (scene, Taichi threads or None)."""
     sc, threads = job
+    if sc is None:                    # the parameters made an invalid scene (_job)
+        return {"error": threads}
     _threads(threads)
-    from .. import flight, runtime
+    from .. import flight, multibody as mb, runtime
 
     runtime.ensure(sc.arch, quiet=True)
     run = flight.run(sc)
@@ -250,7 +260,7 @@ def evaluate(job) -> dict:
         out["start.e_d"] = sc.torsion.initial_rate
         if sc.periods == 1:
             last = run.last
-            out["end.e_d"] = float(last["qd"][6] - last["desired"][1])
+            out["end.e_d"] = float(last["qd"][mb.TH] - last["desired"][1])
         else:
             out["end.e_d"] = math.nan
     one = run.table[:m + 1]
@@ -267,6 +277,8 @@ def evaluate_held(job) -> dict:
     (N) and M (N m, about the thorax's centre of mass), gravity included: zero for a
     flight that needs no holding on average. job: (scene, Taichi threads or None)."""
     sc, threads = job
+    if sc is None:
+        return {"error": threads}
     _threads(threads)
     from .. import flight, runtime
 
@@ -330,8 +342,7 @@ class Cost:
         ref = {"z": c, "th_t": 1.0, "xd": c / T, "zd": c / T, "th_t_d": 1.0 / T}
         E = m * c * c / (T * T)
         return cls({s: weights[s] / ref[s] ** 2 for s in STATES}, weights["energy"] / E,
-                   {"length_m": c, "time_s": T, "mass_kg": m, "energy_J": E,
-                    **{f"{s}": ref[s] for s in STATES}})
+                   {"length_m": c, "time_s": T, "mass_kg": m, "energy_J": E, **ref})
 
     def residuals(self, out: dict) -> np.ndarray:
         r = [math.sqrt(self.Q[s]) * (out[f"end.{s}"] - out[f"start.{s}"]) for s in STATES]
@@ -340,7 +351,7 @@ class Cost:
 
     def terms(self, out: dict) -> dict:
         t = {s: self.Q[s] * (out[f"end.{s}"] - out[f"start.{s}"]) ** 2 for s in STATES}
-        t["energy"] = self.R * out["loss"]
+        t["energy"] = self.R * max(out["loss"], 0.0)     # as in the residual
         return t
 
 
@@ -351,9 +362,15 @@ def within(out: dict, fraction: float = 1.0) -> bool:
 
 # ----------------------------------------------------------------------- the search
 def _job(sc_raw, file, threads):
+    """(scene, threads) for a worker; (None, the message) when the parameters make an
+    invalid scene (an evaluation that fails, not a search that stops)."""
     from .. import scene as scene_mod
+    from ..errors import SceneError
 
-    return scene_mod.parse(sc_raw, file), threads
+    try:
+        return scene_mod.parse(sc_raw, file), threads
+    except SceneError as exc:
+        return None, f"the parameters make an invalid scene: {str(exc)[:200]}"
 
 
 def _warmup_name(path, k: int) -> str:
@@ -364,10 +381,17 @@ def _warmup_name(path, k: int) -> str:
     return f"round {k - 1}'s flight"
 
 
-HELD_LOG = "held_trim.csv"
+def _signature(raw: dict, spec: SearchSpec) -> str:
+    """What a search's evaluations depend on besides their parameters: the scene (but the
+    search's stopping counts) and the search's bounds, step and weights."""
+    s = dict(raw.get("search") or {})
+    for k in ("rounds", "evaluations", "held_trim"):
+        s.pop(k, None)
+    return trim.digest({"scene": {**raw, "search": s}, "bounds": [list(b) for b in spec.bounds],
+                        "fd_step": spec.fd_step, "weights": spec.weights})
 
 
-def _held_trim(raw, spec, w0, path, file, base, executor, outdir, threads, progress,
+def _held_trim(raw, spec, w0, file, base, executor, outdir, threads, progress,
                rounds) -> np.ndarray:
     """Round 0: the trim of the mean forces. The thorax is held on the warm-up path (level
     flight at xd, the pitch held) through a recorded period; the parameters (all but zd and
@@ -390,7 +414,7 @@ def _held_trim(raw, spec, w0, path, file, base, executor, outdir, threads, progr
         return w
 
     def job(sub):
-        return _job(scene_with(raw, spec, full(sub), path), file, threads)
+        return _job(scene_with(raw, spec, full(sub), TRANSLATE), file, threads)
 
     def residuals(out):
         return np.array([out["F_x"] / W, out["F_z"] / W, out["M"] / (W * c)])
@@ -400,8 +424,8 @@ def _held_trim(raw, spec, w0, path, file, base, executor, outdir, threads, progr
                         residuals, 3, HELD_OUTPUTS, spec.fd_step,
                         lambda out: bool(np.all(np.abs(residuals(out)) < HELD_TOLERANCE)))
     # its own log (its parameters are a subset of the search's)
-    srch = trim.Search(prob, executor, trim.Log(outdir / HELD_LOG, names, HELD_OUTPUTS), 0,
-                       progress)
+    srch = trim.Search(prob, executor, trim.Log(outdir / HELD_LOG, names, HELD_OUTPUTS,
+                                                _signature(raw, spec)), 0, progress)
     res = srch.run(prob.u(w0[keep]), spec.evaluations)
     out = res.best.outputs
     rounds.append({"round": 0, "J": res.J, "iterations": res.iterations,
@@ -416,10 +440,6 @@ def _held_trim(raw, spec, w0, path, file, base, executor, outdir, threads, progr
     return full(res.w)
 
 
-# round 0 only brings the search near an orbit: the periodic rounds close the rest
-HELD_TOLERANCE = 0.02
-
-
 def _path_mismatch(path, t, q) -> dict:
     """max over the flown period of |flown - path| for x, z (m) and pitch (rad)."""
     err = np.zeros(3)
@@ -430,8 +450,9 @@ def _path_mismatch(path, t, q) -> dict:
 
 
 def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
-    """The trim command's work: the search's rounds, then periodic.yaml, the Floquet
-    multipliers, summary.json and search.png in outdir. Returns the summary."""
+    """The trim command's work: the held trim and the periodic rounds, then periodic.yaml,
+    summary.json and search.png in outdir (the command adds the multipliers). Returns the
+    summary."""
     from .. import output, scene as scene_mod, trajectory
 
     t_start = time.perf_counter()
@@ -442,12 +463,14 @@ def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
     lower, upper = spec.bounds
     threads = getattr(executor, "threads", None)
     cost = Cost.of(base, spec.weights)
-    log = trim.Log(outdir / trim.LOG, spec.names, OUTPUTS)
-    # round 0: the scene's own warm-up path, else a translation at the initial velocity
+    log = trim.Log(outdir / trim.LOG, spec.names, OUTPUTS, _signature(raw, spec))
+    # round 1: the scene's own warm-up path, else level flight at the initial xd
     path = TRANSLATE if base.warmup_path is None else None
-    rounds, w, best = [], w0, None
-    w = _held_trim(raw, spec, w0, path, str(scene_path), base, executor, outdir, threads,
-                   progress, rounds)
+    rounds = []
+    w = w0
+    if spec.held_trim:
+        w = _held_trim(raw, spec, w0, str(scene_path), base, executor, outdir, threads,
+                       progress, rounds)
     for k in range(1, spec.rounds + 1):
         def job(wv, path=path):
             return _job(scene_with(raw, spec, wv, path), str(scene_path), threads)
@@ -455,7 +478,7 @@ def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
         prob = trim.Problem(spec.names, lower, upper, w0, job, evaluate, cost.residuals,
                             len(STATES) + 1, OUTPUTS, spec.fd_step,
                             lambda out: within(out, STOP_FRACTION))
-        srch = trim.Search(prob, executor, log, k, progress)
+        srch = trim.Search(prob, executor, log, k, progress, warmup=trim.digest(path))
         res = srch.run(prob.u(w), spec.evaluations)
         w, best = res.w, res
         # fly the best again, whole, for the record and the next round's warm-up path
@@ -468,8 +491,7 @@ def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
         tq = table[:m + 1, idx["t"]]
         q = np.stack([table[:m + 1, idx[c]] for c in ("x", "z", "th_t")])
         flown = trajectory.fit_path(tq, q, base.period, PATH_HARMONICS)
-        used = _job(scene_with(raw, spec, w, path), str(scene_path), None)[0]
-        mismatch = _path_mismatch(warmup_path(used), tq, q)
+        mismatch = _path_mismatch(job(w)[0].warmup_path, tq, q)
         rounds.append({"round": k, "J": res.J, "iterations": res.iterations,
                        "evaluations": res.evaluations, "from_log": res.resumed,
                        "status": res.status, "warmup": _warmup_name(path, k),
@@ -483,7 +505,7 @@ def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
             break
         if k < spec.rounds:
             path = path_mapping(flown)
-    found = scene_with(raw, spec, w, path, periods=PERIODS_SHIPPED, keep_output=True)
+    found = scene_with(raw, spec, w, path, periods=PERIODS_SHIPPED, keep=True)
     out = best.best.outputs
     summary = {
         "scene": str(scene_path), "J": best.J, "terms": cost.terms(out),
@@ -493,7 +515,7 @@ def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
         "energy": {k: out[k] for k in ("W_joints", "delta_E", "loss")},
         "mean_forward_speed": out["dx"] / base.period,
         "weights": {"Q": cost.Q, "R": cost.R, "dimensionless": spec.weights,
-                    "scales": cost.scales},
+                    "scales": cost.scales}, "energy_clipped": out["loss"] <= 0,
         "parameters": {n: {"start": float(a), "found": float(b), "bounds": [float(lo),
                                                                             float(hi)]}
                        for n, a, b, lo, hi in zip(spec.names, w0, w, lower, upper)},
@@ -517,16 +539,6 @@ def write_summary(outdir: Path, summary: dict) -> None:
 
     output.atomic_write(Path(outdir) / "summary.json",
                         json.dumps(output._json_safe(summary), indent=2) + "\n")
-
-
-def warmup_path(sc):
-    """The scene's warm-up path; a held warm-up as the path it is (the starting velocity)."""
-    from ..trajectory import Fourier, ThoraxPath
-
-    if sc.warmup_path is not None:
-        return sc.warmup_path
-    zero = Fourier(0.0, (), (), sc.period)
-    return ThoraxPath(tuple(sc.thorax), tuple(sc.thorax_rates), (zero, zero, zero))
 
 
 def periodic_yaml(found: dict, summary: dict, scene_path) -> str:
@@ -562,8 +574,10 @@ def perturbed(sc, s) -> object:
     out = dataclasses.replace(sc, thorax=th, thorax_rates=(float(s[1]), float(s[2]),
                                                            float(s[3])), periods=1)
     if sc.torsion is not None:
+        # the warm-up keeps the orbit's twist: only the release jumps to s's
         out = dataclasses.replace(out, torsion=dataclasses.replace(
-            sc.torsion, initial_offset=float(s[4]), initial_rate=float(s[5])))
+            sc.torsion, warmup_offset=sc.torsion.held_offset, initial_offset=float(s[4]),
+            initial_rate=float(s[5])))
     return out
 
 
@@ -606,7 +620,7 @@ def multipliers_of(sc, executor, fd: float = 1e-3) -> dict:
     t0 = time.perf_counter()
     M, _ = floquet.central_jacobian(executor, evaluate, lambda s: (perturbed(sc, s), threads),
                                     end, s0, steps)
-    modes = floquet.multipliers(M, names)
+    modes = floquet.multipliers(M, names, steps / fd)
     return {"states": list(names), "units": [UNITS[s] for s in names],
             "state": s0.tolist(), "steps": steps.tolist(), "fd_step": fd,
             "jacobian": M.tolist(), "modes": modes,
@@ -616,11 +630,13 @@ def multipliers_of(sc, executor, fd: float = 1e-3) -> dict:
 
 
 def describe(block: dict) -> list[str]:
-    """Printable lines of a multipliers block."""
+    """Printable lines of a multipliers block; the eigenvectors' components in the states'
+    scales (map_steps), so that they compare."""
     lines = []
+    scale = dict(zip(block["states"], np.array(block["steps"]) / block["fd_step"]))
     for m in block["modes"]:
         re_, im = m["mu"]
-        vec = ", ".join(f"{k} {math.hypot(*v):.2f}" for k, v in m["vector"].items())
+        vec = ", ".join(f"{k} {math.hypot(*v) / scale[k]:.2f}" for k, v in m["vector"].items())
         kind = "unstable" if m["unstable"] else "stable"
         lines.append(f"mu = {re_:+.4f}{im:+.4f}j  |mu| = {m['abs']:.4f} ({kind}); "
                      f"|eigenvector|: {vec}")

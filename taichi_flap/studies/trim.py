@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import math
 import os
 import time
@@ -72,42 +73,72 @@ class Evaluation:
     outputs: dict
     wall_s: float
     resumed: bool = False
+    warmup: str = ""
+
+    @property
+    def key(self) -> tuple:
+        return (self.round, self.warmup, self.u)
 
 
 class Log:
-    """search.csv: eval, round, kind, u.<name> (the scaled parameters, exact: the key of a
-    resumed evaluation), <name> (in the parameters' units), the outputs, J, wall_s."""
+    """search.csv: eval, round, warmup (a digest of what else the round's evaluations
+    depend on, e.g. its warm-up path), kind, u.<name> (the scaled parameters, exact: with
+    round and warmup the key of a resumed evaluation), <name> (in the parameters' units),
+    the outputs, J, wall_s. signature: a digest of the fixed problem (the scene, the
+    bounds, the step), kept beside the log in <log>.json: a log of another problem is
+    refused."""
 
-    def __init__(self, path: Path | None, names, outputs):
+    def __init__(self, path: Path | None, names, outputs, signature: str = ""):
         self.path, self.names, self.outputs = path, tuple(names), tuple(outputs)
-        self.header = (["eval", "round", "kind"] + [f"u.{n}" for n in self.names]
+        self.header = (["eval", "round", "warmup", "kind"] + [f"u.{n}" for n in self.names]
                        + list(self.names) + list(self.outputs) + ["error", "J", "wall_s"])
-        self.rows: list[Evaluation] = []
+        self.signature = signature
         self.known: dict = {}
-        if path is not None and path.exists():
+        if path is None:
+            return
+        meta = path.with_suffix(".json")
+        if path.exists():
+            try:
+                old = json.loads(meta.read_text()).get("signature")
+            except (OSError, ValueError, AttributeError):
+                old = None
+            if old != signature:
+                raise ValueError(f"{path}: the log of another search (another scene, bounds "
+                                 "or step); give another output folder")
             self._read()
+        else:
+            from ..output import atomic_write
+
+            atomic_write(meta, json.dumps({"signature": signature,
+                                           "columns": self.header}) + "\n")
 
     def _read(self):
-        with open(self.path, newline="") as fh:
-            reader = csv.reader(fh)
-            head = next(reader, None)
-            if head != self.header:
-                raise ValueError(f"{self.path}: the log of another search (its columns differ);"
-                                 " give another output folder")
-            for row in reader:
-                if len(row) != len(self.header):
-                    break                      # a torn last line: run that evaluation again
-                d = dict(zip(self.header, row))
-                u = tuple(float(d[f"u.{n}"]) for n in self.names)
-                out = {k: float(d[k]) if d[k] != "" else math.nan for k in self.outputs}
-                out["error"] = d["error"] or None
-                ev = Evaluation(int(d["eval"]), int(d["round"]), d["kind"], u, out,
-                                float(d["wall_s"]), resumed=True)
-                self.known[(ev.round, u)] = ev
+        good = 0                               # bytes of complete rows
+        with open(self.path, "rb") as fh:
+            lines = fh.read().split(b"\n")
+        head = lines[0].decode().split(",") if lines else []
+        if head != self.header:
+            raise ValueError(f"{self.path}: the log of another search (its columns differ); "
+                             "give another output folder")
+        good = len(lines[0]) + 1
+        for raw in lines[1:-1]:                # the last piece follows the last newline
+            row = next(csv.reader([raw.decode()]), [])
+            if len(row) != len(self.header):
+                break
+            d = dict(zip(self.header, row))
+            u = tuple(float(d[f"u.{n}"]) for n in self.names)
+            out = {k: float(d[k]) if d[k] != "" else math.nan for k in self.outputs}
+            out["error"] = d["error"] or None
+            ev = Evaluation(int(d["eval"]), int(d["round"]), d["kind"], u, out,
+                            float(d["wall_s"]), resumed=True, warmup=d["warmup"])
+            self.known[ev.key] = ev
+            good += len(raw) + 1
+        # a torn last row (an interrupted write) is cut off: its evaluation runs again
+        with open(self.path, "r+b") as fh:
+            fh.truncate(good)
 
     def add(self, ev: Evaluation, w, J: float):
-        self.rows.append(ev)
-        self.known[(ev.round, ev.u)] = ev
+        self.known[ev.key] = ev
         if self.path is None:
             return
         new = not self.path.exists() or self.path.stat().st_size == 0
@@ -115,7 +146,7 @@ class Log:
         wr = csv.writer(buf, lineterminator="\n")
         if new:
             wr.writerow(self.header)
-        wr.writerow([ev.index, ev.round, ev.kind] + [repr(float(x)) for x in ev.u]
+        wr.writerow([ev.index, ev.round, ev.warmup, ev.kind] + [repr(float(x)) for x in ev.u]
                     + [repr(float(x)) for x in w]
                     + [_cell(ev.outputs.get(k)) for k in self.outputs]
                     + [ev.outputs.get("error") or "", repr(float(J)), f"{ev.wall_s:.3f}"])
@@ -158,8 +189,9 @@ class Search:
     """One round of a search (round: a label that keys its evaluations in the log)."""
 
     def __init__(self, problem: Problem, executor, log: Log, round_: int = 0,
-                 progress: Callable[[str], None] | None = None):
+                 progress: Callable[[str], None] | None = None, warmup: str = ""):
         self.p, self.ex, self.log, self.round = problem, executor, log, round_
+        self.warmup = warmup
         self.progress = progress
         self.t0 = time.perf_counter()
         self.iterations = 0
@@ -191,7 +223,7 @@ class Search:
         out: list = [None] * len(points)
         todo = {}
         for i, u in enumerate(points):
-            key = (self.round, tuple(float(x) for x in u))
+            key = (self.round, self.warmup, tuple(float(x) for x in u))
             ev = self.log.known.get(key)
             self.seen.add(key)
             if ev is not None:
@@ -208,15 +240,19 @@ class Search:
             try:
                 outputs, wall = fut.result()
             except Exception as exc:  # noqa: BLE001 - one evaluation's failure
-                outputs, wall = {"error": f"{type(exc).__name__}: {exc}"}, 0.0
-            i = next(j for j, u in enumerate(points)
-                     if tuple(float(x) for x in u) == key[1])
-            ev = Evaluation(len(self.log.known), self.round, kinds[i], key[1], outputs, wall)
-            self.log.add(ev, self.p.w(np.array(key[1])), self.J(outputs))
+                if _lost_worker(exc):
+                    raise                   # the machinery's, not the evaluation's: no log
+                outputs, wall = {"error": f"{type(exc).__name__}: {str(exc)[:300]}"}, 0.0
+            u_key = key[2]
+            i = next(j for j, u in enumerate(points) if tuple(float(x) for x in u) == u_key)
+            ev = Evaluation(len(self.log.known), self.round, kinds[i], u_key, outputs, wall,
+                            warmup=self.warmup)
+            self.log.add(ev, self.p.w(np.array(u_key)), self.J(outputs))
             out[i] = ev
         for i, u in enumerate(points):      # duplicates of one point
             if out[i] is None:
-                out[i] = self.log.known[(self.round, tuple(float(x) for x in u))]
+                out[i] = self.log.known[(self.round, self.warmup,
+                                         tuple(float(x) for x in u))]
         for ev in out:
             J = self.J(ev.outputs)
             if J < self.best_J:
@@ -270,6 +306,24 @@ class Search:
         return Outcome(best, self.p.w(np.array(best.u)), self.residual(best.outputs),
                        self.best_J, self.iterations, self.count, self.resumed, status,
                        list(self.history))
+
+
+def _lost_worker(exc: BaseException) -> bool:
+    """A worker process that died or a cluster that lost it: the evaluation did not fail,
+    it did not run."""
+    import concurrent.futures as cf
+    from concurrent.futures.process import BrokenProcessPool
+
+    return isinstance(exc, (BrokenProcessPool, cf.CancelledError)) or \
+        type(exc).__name__ in ("KilledWorker", "CommClosedError")
+
+
+def digest(obj) -> str:
+    """A short sha256 of a JSON-able object (keys sorted)."""
+    import hashlib
+
+    text = json.dumps(obj, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def _timed(fn, job):
