@@ -172,7 +172,6 @@ def test_parallel_and_serial_searches_give_the_same_cost():
         assert par[u] == pytest.approx(ser[u], rel=1e-12, abs=0)
 
 
-@pytest.mark.skipif(not PERIODIC.exists(), reason="the shipped periodic scene")
 def test_the_shipped_orbit_repeats_its_state_after_a_period():
     """scenes/periodic_flight.yaml (trim's result on free_flight.yaml), flown alone for one
     period: |dz| < 1 mm, |d pitch| < 1 deg, |d xd|, |d zd| < 0.02 m/s, |d pitch rate| < 30
