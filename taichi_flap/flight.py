@@ -294,17 +294,15 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     if tors is not None and tors.feedforward == "rigid" and not tors.ff_table:
         # the rigid run integrated as the torsion run will be (a free thorax's path depends
         # on the integrator at O(dt^2)), so that undisturbed the two fly the same
-        rigid = run(dataclasses.replace(sc, torsion=None, periods=1),
-                    coupling="strong" if strong else "heun")
-        if rigid.error is not None or rigid.table.shape[0] < sc.steps_per_period:
+        ff, rigid = rigid_feedforward(sc, strong)
+        if ff is None:
             out = FlightRun(sc, columns(sc), np.zeros((0, len(columns(sc)))),
                             error=f"the rigid run for the feedforward failed: {rigid.error}")
             out.summary = summarise(sc, out.table, out.columns, 0.0, out.error)
             return out
         pre_run = rigid.summary["wall_time_s"]
-        ff = rigid.table[:sc.steps_per_period, rigid.columns.index("tau_th")]
         sc = dataclasses.replace(sc, torsion=dataclasses.replace(
-            tors, ff_table=tuple(float(v) for v in ff), ff_source="computed"))
+            tors, ff_table=ff, ff_source="computed"))
         tors = sc.torsion
     t_wall = time.perf_counter()
     cp = Coupled(sc, recorder)
@@ -400,7 +398,8 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         if progress is not None:
             progress(n + 1, total)
     table = table[:done]
-    out = FlightRun(sc, cols, table, error=error, last=dict(record) if done and error is None else None)
+    out = FlightRun(sc, cols, table, error=error,
+                    last=dict(record) if done and error is None else None)
     out.summary = summarise(sc, table, cols, time.perf_counter() - t_wall, error)
     if pre_run:
         out.summary["torsion"]["feedforward_run_s"] = pre_run
@@ -408,6 +407,20 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         out.summary["coupling_iterations"] = {"mean": float(np.mean(iterations)),
                                               "max": int(np.max(iterations))}
     return out
+
+
+def rigid_feedforward(sc: ButterflyScene, strong: bool):
+    """A torsion scene's rigid feedforward: (the rigid wing's feathering torque tau_th at the
+    m steps of its first recorded period, N m, or None when that run failed; the rigid run).
+    The rigid run has the same warm-up and is integrated as the torsion run will be
+    (strong: the strongly coupled step), since a free thorax's path depends on the
+    integrator at O(dt^2)."""
+    rigid = run(dataclasses.replace(sc, torsion=None, periods=1),
+                coupling="strong" if strong else "heun")
+    m = sc.steps_per_period
+    if rigid.error is not None or rigid.table.shape[0] < m:
+        return None, rigid
+    return tuple(float(v) for v in rigid.table[:m, rigid.columns.index("tau_th")]), rigid
 
 
 class _Stages:

@@ -35,10 +35,10 @@ PAPER = {"rigid": "departs after about 4 periods",
 
 
 def _fly(path: str, periods: int, folder: str, threads: int):
-    import os
-
-    os.environ["TAICHI_FLAP_THREADS"] = str(threads)
     from taichi_flap import api
+    from taichi_flap.studies.runner import set_threads
+
+    set_threads(threads)
 
     res = api.run(path, {"time": {"periods": periods}}, outdir=folder, quiet=True)
     return res.columns, res.table, res.error, res.summary["wall_time_s"]

@@ -49,7 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import floquet, trim
+from . import floquet, runner, trim
 
 STATES = ("z", "th_t", "xd", "zd", "th_t_d")      # eq. (6)'s i; SI: m, rad, m/s, m/s, rad/s
 UNITS = {"z": "m", "th_t": "rad", "xd": "m/s", "zd": "m/s", "th_t_d": "rad/s", "e": "rad",
@@ -223,13 +223,20 @@ def path_mapping(p) -> dict:
 
 
 # ----------------------------------------------------------------------- in the workers
-def _threads(threads):
-    import os
+def _flight(job, hold: bool = False):
+    """Fly a job's scene in this worker: (the run, None), or (None, the error's outputs).
+    job: (scene, Taichi threads or None), or (None, the message of an invalid scene)."""
+    sc, threads = job
+    if sc is None:                    # the parameters made an invalid scene (_job)
+        return None, {"error": threads}
+    runner.set_threads(threads)
+    from .. import flight, runtime
 
-    from ..runtime import THREADS_ENV
-
-    if threads:
-        os.environ[THREADS_ENV] = str(int(threads))
+    runtime.ensure(sc.arch, quiet=True)
+    run = flight.run(sc, hold=hold)
+    if run.error is not None or run.table.shape[0] < sc.steps_per_period + 1:
+        return None, {"error": run.error or "the flight stopped early"}
+    return run, None
 
 
 def evaluate(job) -> dict:
@@ -237,17 +244,12 @@ def evaluate(job) -> dict:
     the thorax state at the release ("start.<state>") and one period later ("end.<state>"),
     SI, with the twist e, e_d of a torsion wing, and the energy terms of the period (J):
     W_joints, delta_E, loss = W_joints - delta_E. job: (scene, Taichi threads or None)."""
-    sc, threads = job
-    if sc is None:                    # the parameters made an invalid scene (_job)
-        return {"error": threads}
-    _threads(threads)
-    from .. import flight, multibody as mb, runtime
+    run, failed = _flight(job)
+    if failed:
+        return failed
+    from .. import flight, multibody as mb
 
-    runtime.ensure(sc.arch, quiet=True)
-    run = flight.run(sc)
-    m = sc.steps_per_period
-    if run.error is not None or run.table.shape[0] < m + 1:
-        return {"error": run.error or "the flight stopped early"}
+    sc, m = run.scene, run.scene.steps_per_period
     idx = {c: i for i, c in enumerate(run.columns)}
     t0, t1 = run.table[0], run.table[m]
     out = {"error": None}
@@ -263,10 +265,8 @@ def evaluate(job) -> dict:
             out["end.e_d"] = float(last["qd"][mb.TH] - last["desired"][1])
         else:
             out["end.e_d"] = math.nan
-    one = run.table[:m + 1]
-    W = float(np.sum(0.5 * (one[1:, idx["P_joints"]] + one[:-1, idx["P_joints"]])
-                     * np.diff(one[:, idx["t"]])))
-    dE = float(one[m, idx["E"]] - one[0, idx["E"]])
+    bal = flight.energy_balance(sc, run.table[:m + 1], run.columns)
+    W, dE = bal["work"]["joints"], bal["delta_E"]
     out.update(W_joints=W, delta_E=dE, loss=W - dE)
     return out
 
@@ -276,19 +276,11 @@ def evaluate_held(job) -> dict:
     through a recorded period too; the period's mean of the force that holds it, F_x, F_z
     (N) and M (N m, about the thorax's centre of mass), gravity included: zero for a
     flight that needs no holding on average. job: (scene, Taichi threads or None)."""
-    sc, threads = job
-    if sc is None:
-        return {"error": threads}
-    _threads(threads)
-    from .. import flight, runtime
-
-    runtime.ensure(sc.arch, quiet=True)
-    run = flight.run(sc, hold=True)
-    m = sc.steps_per_period
-    if run.error is not None or run.table.shape[0] < m + 1:
-        return {"error": run.error or "the flight stopped early"}
+    run, failed = _flight(job, hold=True)
+    if failed:
+        return failed
     idx = {c: i for i, c in enumerate(run.columns)}
-    one = run.table[:m]
+    one = run.table[:run.scene.steps_per_period]
     return {"error": None, "F_x": float(one[:, idx["F_hold_x"]].mean()),
             "F_z": float(one[:, idx["F_hold_z"]].mean()),
             "M": float(one[:, idx["M_hold"]].mean())}
@@ -304,7 +296,7 @@ OUTPUTS = tuple(f"{a}.{s}" for s in STATES for a in ("start", "end")) + (
 def fly(job, folder: str):
     """Fly a scene and write its run into folder (a worker runs it); (columns, table)."""
     sc, threads = job
-    _threads(threads)
+    runner.set_threads(threads)
     from .. import api
 
     res = api.run(sc, outdir=folder, quiet=True)
@@ -315,15 +307,14 @@ def feedforward_table(job) -> tuple:
     """The rigid wing's feathering torque over the first recorded period (what a torsion
     scene's rigid feedforward computes), for a torsion scene (a worker runs it)."""
     sc, threads = job
-    _threads(threads)
+    runner.set_threads(threads)
     from .. import flight, runtime
 
     runtime.ensure(sc.arch, quiet=True)
-    rigid = flight.run(dataclasses.replace(sc, torsion=None, periods=1), coupling="strong")
-    if rigid.error is not None:
+    table, rigid = flight.rigid_feedforward(sc, strong=True)
+    if table is None:
         raise RuntimeError(f"the rigid run for the feedforward failed: {rigid.error}")
-    return tuple(float(v) for v in
-                 rigid.table[:sc.steps_per_period, rigid.columns.index("tau_th")])
+    return table
 
 
 # ----------------------------------------------------------------------- the cost
@@ -338,7 +329,7 @@ class Cost:
     @classmethod
     def of(cls, sc, weights: dict) -> "Cost":
         c, T = sc.planform.mean_chord, sc.period
-        m = sc.model.thorax.mass + sc.model.abdomen.mass + 2.0 * sc.model.wing.mass
+        m = sc.model.total_mass
         ref = {"z": c, "th_t": 1.0, "xd": c / T, "zd": c / T, "th_t_d": 1.0 / T}
         E = m * c * c / (T * T)
         return cls({s: weights[s] / ref[s] ** 2 for s in STATES}, weights["energy"] / E,
@@ -404,7 +395,7 @@ def _held_trim(raw, spec, w0, file, base, executor, outdir, threads, progress,
     keep = [i for i, n in enumerate(spec.names)
             if n not in ("thorax.zd", "thorax.pitch_rate_deg")]
     lower, upper = spec.bounds
-    m = base.model.thorax.mass + base.model.abdomen.mass + 2.0 * base.model.wing.mass
+    m = base.model.total_mass
     W = m * max(base.model.g, 1e-12)
     c = base.planform.mean_chord
 

@@ -89,13 +89,19 @@ def finished(level: Level) -> dict | None:
     return summary
 
 
-def run_level(scene, folder: str, overrides: dict, values: dict, threads: int | None) -> dict:
-    """Run one level into ``folder`` (what a worker executes) and write level.json there.
-    threads: Taichi's CPU threads in this process (set before Taichi starts)."""
+def set_threads(threads: int | None) -> None:
+    """Taichi's CPU threads in this worker process (TAICHI_FLAP_THREADS), before Taichi
+    starts; None leaves the default (every core)."""
     if threads:
         from ..runtime import THREADS_ENV
 
         os.environ[THREADS_ENV] = str(int(threads))
+
+
+def run_level(scene, folder: str, overrides: dict, values: dict, threads: int | None) -> dict:
+    """Run one level into ``folder`` (what a worker executes) and write level.json there.
+    threads: Taichi's CPU threads in this process (set before Taichi starts)."""
+    set_threads(threads)
     from .. import api
     from ..output import atomic_write
 

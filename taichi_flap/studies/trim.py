@@ -219,22 +219,22 @@ class Search:
         return np.where(np.isfinite(r), r, FAILED)
 
     def evaluate(self, points, kinds) -> list[Evaluation]:
-        """Evaluations at the scaled points (k, n), from the log or run all at once."""
+        """Evaluations at the scaled points (k, n), from the log or run all at once (a point
+        given twice runs once)."""
         out: list = [None] * len(points)
-        todo = {}
+        where: dict = {}                   # key -> the indices of the points it answers
         for i, u in enumerate(points):
             key = (self.round, self.warmup, tuple(float(x) for x in u))
-            ev = self.log.known.get(key)
             self.seen.add(key)
+            ev = self.log.known.get(key)
             if ev is not None:
                 out[i] = ev
                 if ev.resumed:
                     self.from_log.add(key)
-            elif key in todo.values():
-                continue
             else:
-                fut = self.ex.submit(_timed, self.p.evaluate, self.p.job(self.p.w(u)))
-                todo[fut] = key
+                where.setdefault(key, []).append(i)
+        todo = {self.ex.submit(_timed, self.p.evaluate, self.p.job(self.p.w(key[2]))): key
+                for key in where}
         for fut in self.ex.as_completed(list(todo)):
             key = todo[fut]
             try:
@@ -243,16 +243,11 @@ class Search:
                 if _lost_worker(exc):
                     raise                   # the machinery's, not the evaluation's: no log
                 outputs, wall = {"error": f"{type(exc).__name__}: {str(exc)[:300]}"}, 0.0
-            u_key = key[2]
-            i = next(j for j, u in enumerate(points) if tuple(float(x) for x in u) == u_key)
-            ev = Evaluation(len(self.log.known), self.round, kinds[i], u_key, outputs, wall,
-                            warmup=self.warmup)
-            self.log.add(ev, self.p.w(np.array(u_key)), self.J(outputs))
-            out[i] = ev
-        for i, u in enumerate(points):      # duplicates of one point
-            if out[i] is None:
-                out[i] = self.log.known[(self.round, self.warmup,
-                                         tuple(float(x) for x in u))]
+            ev = Evaluation(len(self.log.known), self.round, kinds[where[key][0]], key[2],
+                            outputs, wall, warmup=self.warmup)
+            self.log.add(ev, self.p.w(np.array(key[2])), self.J(outputs))
+            for i in where[key]:
+                out[i] = ev
         for ev in out:
             J = self.J(ev.outputs)
             if J < self.best_J:
@@ -319,11 +314,10 @@ def _lost_worker(exc: BaseException) -> bool:
 
 
 def digest(obj) -> str:
-    """A short sha256 of a JSON-able object (keys sorted)."""
-    import hashlib
+    """A short sha256 of a JSON-able object (keys sorted; runner.scene_digest's)."""
+    from .runner import scene_digest
 
-    text = json.dumps(obj, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    return scene_digest(obj)[:16]
 
 
 def _timed(fn, job):
