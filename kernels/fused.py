@@ -31,6 +31,7 @@ from .loads import load_loop
 
 @ti.func
 def _before_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(),
+                  cz_ring: ti.template(), cz_pan: ti.template(), lift: ti.template(),
                   v_inf: ti.template(), u_te: ti.template(), travel, symmetric,
                   ring: ti.template(), ring_d: ti.template(), shed_line: ti.template(),
                   pts: ti.template(), pts_d: ti.template(), pt_c2: ti.template(),
@@ -44,7 +45,8 @@ def _before_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(),
     ns = X.shape[2] - 1
     npan = nc * ns
     n_block = rows_segment_count(nc + 1, ns)
-    geometry_loops(X, Xd, s_frac, ring, ring_d, pts, pts_d, normal, area)
+    geometry_loops(X, Xd, s_frac, cz_ring, cz_pan, ring, ring_d, pts, pts_d, normal, area,
+                   lift)
     midpoint_loops(ring, ring_d, npan, pts, pts_d)
     shed_line_loop(ring, ring_d, v_inf, u_te, travel, shed_line)
     segment_loops(ring, gamma_prev, shed_line, wake_lines, wake_gamma, line_c2, 0, nc + 1, 0,
@@ -74,8 +76,8 @@ def _before_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(),
 
 @ti.kernel
 def before_solve(
-    X: F64_3, Xd: F64_3, s_frac: F64_1, v_inf: F64_1, u_te: F64_2, travel: ti.f64,
-    symmetric: ti.i32,
+    X: F64_3, Xd: F64_3, s_frac: F64_1, cz_ring: F64_3, cz_pan: F64_2, lift: F64_2,
+    v_inf: F64_1, u_te: F64_2, travel: ti.f64, symmetric: ti.i32,
     ring: F64_3, ring_d: F64_3, shed_line: F64_2, pts: F64_2, pts_d: F64_2, pt_c2: F64_1,
     normal: F64_2, area: F64_1, gamma_prev: F64_1, wake_lines: F64_3, wake_gamma: F64_2,
     line_c2: F64_1, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1,
@@ -83,9 +85,10 @@ def before_solve(
 ):
     """Everything an evaluation needs before its solve.
 
-    From the panel vertices X (3, nc+1, ns+1), m, and their velocities Xd, m/s: the ring
-    vertices and velocities (ring, ring_d), the shed line (3, ns+1) after the time ``travel``
-    (with the induced velocity u_te (3, ns+1) at the trailing edge),
+    From the flat panel vertices X (3, nc+1, ns+1), m, their velocities Xd, m/s, and the
+    camber cz_ring, cz_pan (kernels/geometry.py): the ring vertices and velocities (ring,
+    ring_d), the camber's lift of the panels' centres (3, npan), the shed line (3, ns+1)
+    after the time ``travel`` (with the induced velocity u_te (3, ns+1) at the trailing edge),
     the points pts (3, npan + nmid), collocation points first, then the bound segments'
     midpoints, with their velocities pts_d, the normals and areas (npan); the segment table:
     the wing block from slot 0 (kernels/lattice.py, strengths of gamma_prev, rewritten after
@@ -94,14 +97,16 @@ def before_solve(
     influence matrix A (npan, npan) with its scratch W; and the right-hand side
     rhs (npan,) = -(v_inf - v_colloc + u) . n (no normal flow through the wing).
     """
-    _before_loops(X, Xd, s_frac, v_inf, u_te, travel, symmetric, ring, ring_d, shed_line, pts,
-                  pts_d, pt_c2, normal, area, gamma_prev, wake_lines, wake_gamma, line_c2,
-                  n_rows, seg_a, seg_b, seg_g, seg_c2, W, u, partial, A, rhs)
+    _before_loops(X, Xd, s_frac, cz_ring, cz_pan, lift, v_inf, u_te, travel, symmetric, ring,
+                  ring_d, shed_line, pts, pts_d, pt_c2, normal, area, gamma_prev, wake_lines,
+                  wake_gamma, line_c2, n_rows, seg_a, seg_b, seg_g, seg_c2, W, u, partial, A,
+                  rhs)
 
 
 @ti.func
-def _after_loops(X: ti.template(), ring: ti.template(), gamma: ti.template(),
-                 gamma_prev: ti.template(), v_inf: ti.template(), symmetric, rho, dt, normal_only,
+def _after_loops(X: ti.template(), lift: ti.template(), ring: ti.template(),
+                 gamma: ti.template(), gamma_prev: ti.template(), v_inf: ti.template(),
+                 symmetric, rho, dt, normal_only,
                  pts: ti.template(), pts_d: ti.template(), normal: ti.template(),
                  area: ti.template(), seg_a: ti.template(), seg_b: ti.template(),
                  seg_g: ti.template(), seg_c2: ti.template(), u: ti.template(),
@@ -114,14 +119,14 @@ def _after_loops(X: ti.template(), ring: ti.template(), gamma: ti.template(),
     wing_strength_loops(gamma, nc, ns, seg_g)
     add_velocity_loop(pts, npan, pts.shape[1], seg_a, seg_b, seg_g, seg_c2, 0, n_block,
                       symmetric, u, parallel)
-    load_loop(X, ring, pts, pts_d, u, npan, v_inf, gamma, gamma_prev, normal, area, rho, dt,
-              normal_only, force, moment)
+    load_loop(X, lift, ring, pts, pts_d, u, npan, v_inf, gamma, gamma_prev, normal, area, rho,
+              dt, normal_only, force, moment)
 
 
 @ti.kernel
 def after_solve(
-    X: F64_3, ring: F64_3, gamma: F64_1, gamma_prev: F64_1, v_inf: F64_1, symmetric: ti.i32,
-    rho: ti.f64, dt: ti.f64, normal_only: ti.i32, pts: F64_2, pts_d: F64_2, normal: F64_2,
+    X: F64_3, lift: F64_2, ring: F64_3, gamma: F64_1, gamma_prev: F64_1, v_inf: F64_1,
+    symmetric: ti.i32, rho: ti.f64, dt: ti.f64, normal_only: ti.i32, pts: F64_2, pts_d: F64_2, normal: F64_2,
     area: F64_1, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1, u: F64_2,
     force: F64_2, moment: F64_2, parallel: ti.template(),
 ):
@@ -130,8 +135,8 @@ def after_solve(
     per-panel force and moment about the origin (3, npan) (kernels/loads.py; normal_only:
     the normal load model). parallel: run the midpoint sum as a parallel loop (for a large
     wing) rather than in one thread."""
-    _after_loops(X, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, normal_only, pts, pts_d,
-                 normal, area, seg_a, seg_b, seg_g, seg_c2, u, force, moment, parallel)
+    _after_loops(X, lift, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, normal_only, pts,
+                 pts_d, normal, area, seg_a, seg_b, seg_g, seg_c2, u, force, moment, parallel)
 
 
 @ti.func
@@ -191,8 +196,8 @@ def _solve_loop(A: ti.template(), rhs: ti.template(), lu: ti.template(), x: ti.t
 
 @ti.kernel
 def evaluate_small(
-    X: F64_3, Xd: F64_3, s_frac: F64_1, v_inf: F64_1, u_te: F64_2, travel: ti.f64,
-    symmetric: ti.i32,
+    X: F64_3, Xd: F64_3, s_frac: F64_1, cz_ring: F64_3, cz_pan: F64_2, lift: F64_2,
+    v_inf: F64_1, u_te: F64_2, travel: ti.f64, symmetric: ti.i32,
     ring: F64_3, ring_d: F64_3, shed_line: F64_2, pts: F64_2, pts_d: F64_2, pt_c2: F64_1,
     normal: F64_2, area: F64_1, gamma_prev: F64_1, wake_lines: F64_3, wake_gamma: F64_2,
     line_c2: F64_1, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1,
@@ -203,12 +208,13 @@ def evaluate_small(
     (_solve_loop, in one thread: gamma (npan,) and status), then after_solve's loads (the
     wing's own sum at its midpoints in one thread). What a launch costs in arguments (a
     dozen microseconds an array) is that of the two launches and the LAPACK call it replaces."""
-    _before_loops(X, Xd, s_frac, v_inf, u_te, travel, symmetric, ring, ring_d, shed_line, pts,
-                  pts_d, pt_c2, normal, area, gamma_prev, wake_lines, wake_gamma, line_c2,
-                  n_rows, seg_a, seg_b, seg_g, seg_c2, W, u, partial, A, rhs)
+    _before_loops(X, Xd, s_frac, cz_ring, cz_pan, lift, v_inf, u_te, travel, symmetric, ring,
+                  ring_d, shed_line, pts, pts_d, pt_c2, normal, area, gamma_prev, wake_lines,
+                  wake_gamma, line_c2, n_rows, seg_a, seg_b, seg_g, seg_c2, W, u, partial, A,
+                  rhs)
     _solve_loop(A, rhs, lu, gamma, status)
-    _after_loops(X, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, normal_only, pts, pts_d,
-                 normal, area, seg_a, seg_b, seg_g, seg_c2, u, force, moment, False)
+    _after_loops(X, lift, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, normal_only, pts,
+                 pts_d, normal, area, seg_a, seg_b, seg_g, seg_c2, u, force, moment, False)
 
 
 @ti.kernel

@@ -61,13 +61,14 @@ def _kj(rho_g, vinf: ti.template(), u_ind: ti.template(), mid: ti.template(),
 
 
 @ti.func
-def load_loop(X: ti.template(), ring: ti.template(), mid: ti.template(), mid_d: ti.template(),
+def load_loop(X: ti.template(), lift: ti.template(), ring: ti.template(), mid: ti.template(), mid_d: ti.template(),
               u_ind: ti.template(), q0, vinf: ti.template(), gamma: ti.template(),
               gamma_prev: ti.template(), normal: ti.template(), area: ti.template(), rho, dt,
               normal_only, force: ti.template(), moment: ti.template()):
     """Per-panel force (3, npan), N, and its moment about the aero-frame origin (3, npan), N m.
 
-    X: (3, nc+1, ns+1) panel vertices; ring: ring vertices; mid, mid_d, u_ind: the bound
+    X: (3, nc+1, ns+1) the flat panel vertices and lift (3, npan) the camber's lift of each
+    panel's centre off them (kernels/geometry.py); ring: ring vertices; mid, mid_d, u_ind: the bound
     segments' midpoints (from column q0 on, kernels/geometry.py), their velocities and the
     induced velocity there; vinf: (3,) freestream; gamma, gamma_prev: this and the committed
     step's ring circulations; dt: their interval; normal_only != 0: the normal load model
@@ -104,6 +105,9 @@ def load_loop(X: ti.template(), ring: ti.template(), mid: ti.template(), mid_d: 
         centre = ti.Vector([0.0, 0.0, 0.0])
         for k in ti.static(range(3)):
             centre[k] = 0.25 * (X[k, i, j] + X[k, i + 1, j] + X[k, i, j + 1] + X[k, i + 1, j + 1])
+        if lift[0, p] != 0.0 or lift[1, p] != 0.0 or lift[2, p] != 0.0:
+            for k in ti.static(range(3)):
+                centre[k] += lift[k, p]
         f += fu
         m += centre.cross(fu)
         for k in ti.static(range(3)):

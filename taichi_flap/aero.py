@@ -209,6 +209,9 @@ class VortexLattice:
         self.u = _taichi((3, npan + nmid))
         self.normal = _taichi((3, npan))
         self.area = _taichi((npan,))
+        self.lift = _taichi((3, npan))
+        # a flat wing's camber (kernels/geometry.py): zeros
+        self.flat = (_taichi((2, nc + 1, ns + 1)), _taichi((5, npan)))
         self.W = _taichi((npan, self.n_block))
         self.parallel_self_sum = (runtime.backend() != "cpu" or
                                   nmid * self.n_block * (1 + self.sym) > PARALLEL_SELF_SUM)
@@ -256,6 +259,14 @@ class VortexLattice:
                              f"got {X.shape}")
         return X
 
+    def _check_camber(self, camber):
+        """The (cz_ring, cz_pan) pair as contiguous float64 arrays of the lattice's shapes."""
+        cz_ring, cz_pan = (np.ascontiguousarray(a, dtype=np.float64) for a in camber)
+        want = ((2, self.nc + 1, self.ns + 1), (5, self.nc * self.ns))
+        if (cz_ring.shape, cz_pan.shape) != want:
+            raise ValueError(f"camber arrays must be {want}, got {cz_ring.shape, cz_pan.shape}")
+        return cz_ring, cz_pan
+
     def _core2(self, age):
         """Core squared (m^2) of wake vorticity of the given age (s)."""
         return self.r0_2 + self.cfg.core_growth * age
@@ -289,13 +300,18 @@ class VortexLattice:
                            n_seg, self.sym, out)
 
     # ------------------------------------------------------------------ the two operations
-    def evaluate(self, X, Xd) -> AeroLoads:
+    def evaluate(self, X, Xd, camber=None) -> AeroLoads:
         """Circulation and loads for panel vertices X (3, nc+1, ns+1), m, moving with Xd, m/s,
         one step dt after the last committed one. Changes no state.
+
+        X, Xd are the flat plate's grid; camber, when given, is the pair (cz_ring (2, nc+1,
+        ns+1), cz_pan (5, nc*ns)) of kernels/geometry.py: the camber surface's height along
+        the flat panels' normals, its rate and slopes (taichi_flap.camber samples it).
 
         Raises NumericalError (step = the step being evaluated) on a non-finite result.
         """
         X, Xd = self._check_grid(X), self._check_grid(Xd)
+        cz_ring, cz_pan = self.flat if camber is None else self._check_camber(camber)
         nc, ns = self.nc, self.ns
         npan = nc * ns
         # the end of the nascent row (module docstring): f dt of the fluid's travel past the
@@ -314,8 +330,9 @@ class VortexLattice:
         mp = np.empty((3, npan))
         if self.one_launch:
             gamma = np.empty(npan)
-            fused.evaluate_small(X, Xd, self.s_frac, self.v_inf_k, self._te_velocity(), travel,
-                                 self.sym, ring, self.ring_d, shed_line, self.pts, self.pts_d,
+            fused.evaluate_small(X, Xd, self.s_frac, cz_ring, cz_pan, self.lift,
+                                 self.v_inf_k, self._te_velocity(), travel, self.sym, ring,
+                                 self.ring_d, shed_line, self.pts, self.pts_d,
                                  self.pts_c2, self.normal, self.area, self.gamma_prev,
                                  self.wake_lines, self.wake_gamma, line_c2, self.n_rows,
                                  self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.W, self.u,
@@ -328,8 +345,8 @@ class VortexLattice:
             if status == 2:
                 raise NumericalError(self.steps, t, "singular influence matrix (a zero pivot)")
             return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t)
-        fused.before_solve(X, Xd, self.s_frac, self.v_inf_k, self._te_velocity(), travel,
-                           self.sym, ring,
+        fused.before_solve(X, Xd, self.s_frac, cz_ring, cz_pan, self.lift, self.v_inf_k,
+                           self._te_velocity(), travel, self.sym, ring,
                            self.ring_d, shed_line, self.pts, self.pts_d, self.pts_c2,
                            self.normal, self.area, self.gamma_prev, self.wake_lines,
                            self.wake_gamma, line_c2, self.n_rows, self.seg_a, self.seg_b,
@@ -342,8 +359,8 @@ class VortexLattice:
         except np.linalg.LinAlgError as exc:
             raise NumericalError(self.steps, t, f"singular influence matrix ({exc})") from None
         # loads: the wing's own velocity at the midpoints, Kutta-Joukowski and dphi/dt
-        fused.after_solve(X, ring, gamma, self.gamma_prev, self.v_inf_k, self.sym, self.cfg.rho,
-                          self.cfg.dt, self.normal_loads, self.pts, self.pts_d, self.normal,
+        fused.after_solve(X, self.lift, ring, gamma, self.gamma_prev, self.v_inf_k, self.sym,
+                          self.cfg.rho, self.cfg.dt, self.normal_loads, self.pts, self.pts_d, self.normal,
                           self.area, self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.u,
                           fp, mp, self.parallel_self_sum)
         return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t)

@@ -93,3 +93,19 @@ def warped_cosine(top_deg, bottom_deg, period, reversal, harmonics=5) -> traject
             math.pi * (1.0 + (t - reversal) / (period - reversal))
         return math.radians(mean + amp * math.cos(ph))
     return trajectory.fit(f, period, harmonics)
+
+
+def bending(down_deg, up_deg, period, reversal, harmonics=5) -> trajectory.Fourier:
+    """A two-plane camber angle (rad) through a stroke, as a Fourier series: convex upward
+    through the downstroke (down_deg sin(pi t / reversal), from the stroke's top at t = 0 to
+    the reversal), flat at the reversal, convex downward through the upstroke (-up_deg sin of
+    its own phase) and flat again at the top. A reconstruction of the paper's description of
+    Figs. 9-10 (sec. 4.1: peeled convex upward from the start of the downstroke, almost flat at
+    the reversal, convex downward in the upstroke); its measured shapes are not published."""
+
+    def f(t):
+        t = t % period
+        if t < reversal:
+            return math.radians(down_deg * math.sin(math.pi * t / reversal))
+        return -math.radians(up_deg * math.sin(math.pi * (t - reversal) / (period - reversal)))
+    return trajectory.fit(f, period, harmonics)

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import aero, integrate, multibody as mb, trajectory, wing
+from . import aero, camber, integrate, multibody as mb, trajectory, wing
 from .errors import NumericalError
 
 JOINTS = ("th_a", "beta", "eta", "th")
@@ -60,6 +60,7 @@ class ButterflyScene:
     raw: dict
     vortex: object                 # scene.VortexModel: cores, roll-up, load model
     torsion: object = None         # torsion.Torsion: a passive feathering joint, or rigid
+    camber: object = None          # camber.Camber: a time-varying camber, or None (flat)
     output: object = None          # output_options.OutputOptions (None: none asked for)
     warmup_path: object = None     # trajectory.ThoraxPath of a free flight's warm-up, or None
 
@@ -125,6 +126,11 @@ class Coupled:
             span_fraction=tuple(frac), shed_offset=sc.shed_offset,
             **sc.vortex.aero_options())
         self.vl = aero.VortexLattice(cfg) if sc.density > 0.0 else None
+        # the camber is given in the planform frame P (z dorsal); W has the chord along -x_W,
+        # so the kernel's flat normal is -z_W = -z_P: sign -1. The multibody keeps the flat
+        # plate's inertia (as the paper does: the camber is a prescribed shape of the surface)
+        self.shape = None if sc.camber is None else camber.Sampler(
+            sc.camber, wing.mesh(sc.planform, sc.nc, sc.ns, sc.spacing)[0], frac, sign=-1.0)
         self.joints = trajectory.Stacked(sc.joints[name] for name in JOINTS)
         self.steps = 0                 # committed steps
         self.pending = None            # loads of the last kept evaluation
@@ -158,7 +164,7 @@ class Coupled:
         if y_min < 0.0:
             raise NumericalError(self.steps, t, "the wing crosses the symmetry plane y = 0 "
                                  f"(y = {y_min:.3g} m): reduce lead-lag or feathering")
-        loads = self.vl.evaluate(X, Xd)
+        loads = self.vl.evaluate(X, Xd, None if self.shape is None else self.shape.sample(t))
         # both wings: the right one adds the same generalised force in planar coordinates
         return 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
                                               loads.moment_panel.sum(axis=1)), loads, X
@@ -518,7 +524,7 @@ def summarise(sc, table, cols, wall, error) -> dict:
                         "speed": sc.speed, "density": sc.density,
                         "panels": {"chordwise": sc.nc, "spanwise": sc.ns},
                         "core_radius": sc.core_radius, "shed_offset": sc.shed_offset,
-                        **sc.vortex.summary()},
+                        "camber": camber.summary(sc.camber), **sc.vortex.summary()},
            "dimensionless": dimensionless(sc)}
     m = sc.steps_per_period
     if sc.mode == "tethered" and table.shape[0] >= m + 1:

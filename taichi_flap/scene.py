@@ -12,6 +12,8 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from . import kinematics, scene_file, wing
 from .output_options import PLANES, FieldSpec, OutputOptions, VideoSpec
 from .errors import SceneError
@@ -42,6 +44,7 @@ class WingScene:
     raw: dict                 # the scene as read, for the copy in the output folder
     vortex: "VortexModel"     # cores, roll-up schedule and load model
     output: OutputOptions = OutputOptions()   # snapshots, fields, video, ParaView files
+    camber: object = None     # camber.Camber, or None: a flat plate
 
     @property
     def steps(self) -> int:
@@ -282,7 +285,7 @@ def _parse_wing(data: dict, r: _Reader) -> WingScene:
     speed = r.num(fluid, "fluid.speed", lo=0.0, lo_open=True)
     nu = r.num(fluid, "fluid.kinematic_viscosity", default=1.5e-5, lo=0.0, lo_open=True)
 
-    w = r.section(data, "wing", {"planform", "panels", "symmetric", "core_radius"})
+    w = r.section(data, "wing", {"planform", "panels", "symmetric", "core_radius", "camber"})
     pl = r.section(w, "wing.planform", {"kind", "aspect_ratio", "chord", "leading_edge",
                                         "trailing_edge"})
     kind = r.choice(pl, "wing.planform.kind", ("rectangle", "outline"))
@@ -376,10 +379,12 @@ def _parse_wing(data: dict, r: _Reader) -> WingScene:
     offset = r.num(wk, "wake.shed_offset", default=0.25, lo=0.0, lo_open=True, hi=1.0)
     vortex = _vortex_model(r, data, w, wk, nu, c, shed_every, rollup_every, "kutta_joukowski")
 
+    cam = _camber(r, w, motion.period if motion.periodic else None, planform)
     sc = WingScene(name=name, file=file, density=rho, speed=speed, planform=planform, nc=nc,
                    ns=ns, spacing=spacing, symmetric=symmetric, motion=motion, dt=dt,
                    duration=duration, free_wake=free, shed_every=shed_every, wake_rows=rows,
-                   core_radius=core, shed_offset=offset, arch=arch, raw=data, vortex=vortex)
+                   core_radius=core, shed_offset=offset, arch=arch, raw=data, vortex=vortex,
+                   camber=cam)
     return dataclasses.replace(sc, output=_output(r, data, (sc.steps - 1) * dt, dt))
 
 
@@ -392,21 +397,139 @@ def _default_rollups(steps: int, shed: int) -> int:
                if steps % n == 0)
 
 
+def _harmonics(r: _Reader, d: dict, key: str, unit: str, scale: float):
+    """(mean, cos, sin) of a {mean, cos, sin} mapping given in ``unit``, times ``scale``."""
+    r.only(d, key, {"mean", "cos", "sin"})
+    mean = r.num(d, f"{key}.mean", default=0.0) * scale
+    parts = []
+    for part in ("cos", "sin"):
+        v = d.get(part, [])
+        if not isinstance(v, list):
+            r.fail(f"{key}.{part}", f"expected a list of amplitudes in {unit} (harmonics 1, 2, "
+                                    "...)")
+        parts.append(tuple(scale * r.num({f"{part}[{i}]": x}, f"{key}.{part}[{i}]")
+                           for i, x in enumerate(v)))
+    return mean, parts[0], parts[1]
+
+
 def _fourier(r: _Reader, d, key: str, period: float):
     from .trajectory import Fourier
 
     if not isinstance(d, dict):
         r.fail(key, "expected a mapping with mean, cos and sin (degrees)")
-    r.only(d, key, {"mean", "cos", "sin"})
-    mean = r.num(d, f"{key}.mean", default=0.0)
-    series = []
-    for part in ("cos", "sin"):
-        v = d.get(part, [])
-        if not isinstance(v, list):
-            r.fail(f"{key}.{part}", "expected a list of amplitudes in degrees (harmonics 1, 2, ...)")
-        series.append(tuple(math.radians(r.num({f"{part}[{i}]": x}, f"{key}.{part}[{i}]"))
-                            for i, x in enumerate(v)))
-    return Fourier(math.radians(mean), series[0], series[1], period)
+    return Fourier(*_harmonics(r, d, key, "degrees", math.pi / 180.0), period)
+
+
+# the camber blocks: kind -> {key: (parameter, unit, scale to SI)} (taichi_flap.camber)
+_CAMBER_KEYS = {
+    "parabolic": {"height": ("height", "a chord fraction h/c", 1.0)},
+    "naca4": {"max": ("max", "a chord fraction m", 1.0),
+              "position": ("position", "a chord fraction p", 1.0)},
+    "two_plane": {"front_deg": ("front", "degrees", math.pi / 180.0),
+                  "rear_deg": ("rear", "degrees", math.pi / 180.0),
+                  "sharpness": ("sharpness", "a weight >= 1", 1.0)},
+}
+CAMBER_HEIGHT_MAX = 0.5       # |h|, |m| at most, chord fractions
+CAMBER_PLANE_MAX_DEG = 45.0   # |front|, |rear| below: steeper planes fold the wing
+
+
+def _series(r: _Reader, v, key: str, unit: str, scale: float, period):
+    """A camber parameter: a number, or {mean, cos, sin} in the given unit (harmonics of the
+    period; a series needs one)."""
+    from .camber import constant
+    from .trajectory import Fourier
+
+    if not isinstance(v, dict):
+        return constant(r.num({key.rsplit(".", 1)[-1]: v}, key) * scale)
+    mean, cos, sin = _harmonics(r, v, key, unit, scale)
+    if (cos or sin) and period is None:
+        r.fail(f"{key}", "a series in time needs a period: give wing.camber.period (the motion "
+                         "has none)")
+    return Fourier(mean, cos, sin, period or 1.0)
+
+
+def _camber(r: _Reader, w: dict, period, planform):
+    """wing.camber -> camber.Camber, or None (a flat wing). Heights are chord fractions of the
+    local chord; the two-plane fold is a straight line given by its chord fractions at the root
+    and the tip; every value is checked over the whole period."""
+    from . import camber
+
+    if "camber" not in w:
+        return None
+    key = "wing.camber"
+    cd = w["camber"]
+    if not isinstance(cd, dict):
+        r.fail(key, f"expected a mapping with a kind ({', '.join(camber.KINDS)})")
+    kind = r.choice(cd, f"{key}.kind", tuple(camber.KINDS))
+    keys = _CAMBER_KEYS[kind]
+    r.only(cd, key, {"kind", "period"} | set(keys) | ({"fold"} if kind == "two_plane" else set()))
+    if "period" in cd:
+        period = r.num(cd, f"{key}.period", lo=0.0, lo_open=True, hi=1e6)
+    params = {}
+    for k, (name, unit, scale) in keys.items():
+        default = {"sharpness": 2.0}.get(name, 0.0 if kind == "two_plane" else None)
+        if k not in cd:
+            if default is None:
+                r.fail(f"{key}.{k}", f"missing (expected {unit}, or a series of it)")
+            params[name] = camber.constant(default)
+            continue
+        params[name] = _series(r, cd[k], f"{key}.{k}", unit, scale, period)
+    if kind == "two_plane":
+        fold = cd.get("fold", 0.5)
+        ends = fold if isinstance(fold, list) else [fold, fold]
+        if len(ends) != 2:
+            r.fail(f"{key}.fold", "expected a chord fraction, or [root, tip] chord fractions")
+        for name, v, where in (("fold_root", ends[0], "[0]"), ("fold_tip", ends[1], "[1]")):
+            k = f"{key}.fold" + (where if isinstance(fold, list) else "")
+            params[name] = _series(r, v, k, "a chord fraction", 1.0, period)
+    cam = camber.Camber(kind, params)
+    extremes = cam.extremes
+
+    def bad(k, expected, value):
+        r.fail(f"{key}.{k}", f"expected {expected}, got {_short(round(value, 6))} at its "
+                             "extreme over the period")
+
+    if kind == "parabolic":
+        lo, hi = extremes("height")
+        if max(-lo, hi) > CAMBER_HEIGHT_MAX:
+            bad("height", f"a height within +-{CAMBER_HEIGHT_MAX} of the chord", max(-lo, hi))
+    elif kind == "naca4":
+        lo, hi = extremes("max")
+        if max(-lo, hi) > CAMBER_HEIGHT_MAX:
+            bad("max", f"a height within +-{CAMBER_HEIGHT_MAX} of the chord", max(-lo, hi))
+        lo, hi = extremes("position")
+        if lo <= 0.0 or hi >= 1.0:
+            bad("position", "a chord fraction in (0, 1)", lo if lo <= 0.0 else hi)
+    else:
+        for k, name in (("front_deg", "front"), ("rear_deg", "rear")):
+            lo, hi = extremes(name)
+            ext = math.degrees(max(-lo, hi))
+            if ext >= CAMBER_PLANE_MAX_DEG:
+                bad(k, f"a plane within +-{CAMBER_PLANE_MAX_DEG:g} deg of the flat wing "
+                       "(steeper planes fold the wing)", ext)
+        lo, _ = extremes("sharpness")
+        if lo < 1.0:
+            bad("sharpness", "a weight >= 1 (1: a parabola, above: the paper's hyperbola)", lo)
+        # the fold's chord fraction at every outline station (a ratio of linear functions is
+        # monotone between stations, so the stations bound it)
+        ys = np.union1d(planform.le[:, 0], planform.te[:, 0])
+        s = planform.semispan
+        le, c = planform.x_le(ys), planform.chord(ys)
+        for name in ("fold_root", "fold_tip"):
+            lo, hi = extremes(name)
+            if lo <= 0.0 or hi >= 1.0:
+                bad("fold", "chord fractions in (0, 1)", lo if lo <= 0.0 else hi)
+        (r0, r1), (t0, t1) = extremes("fold_root"), extremes("fold_tip")
+        for fr, ft in ((r0, t0), (r0, t1), (r1, t0), (r1, t1)):
+            xf = (planform.x_le(0.0) + fr * planform.chord(0.0)) * (1.0 - ys / s) \
+                + (planform.x_le(s) + ft * planform.chord(s)) * ys / s
+            xi = (xf - le) / c
+            if xi.min() <= 0.0 or xi.max() >= 1.0:
+                worst = float(xi.min() if xi.min() <= 0.0 else xi.max())
+                r.fail(f"{key}.fold", "expected a fold line inside the wing at every span "
+                                      "station, but it leaves the chord (at chord fraction "
+                                      f"{worst:.4g})")
+    return cam
 
 
 PATH_HARMONICS = 40     # at most, in a warm-up path's series
@@ -471,7 +594,7 @@ def _parse_butterfly(data: dict, r: _Reader):
                             scale(model.abdomen, masses["abdomen_mass"]),
                             scale(model.wing, masses["wing_mass"]),
                             model.hinge_A, model.joint_W, model.g)
-    w = r.section(data, "wing", {"panels", "core_radius"}, required=False)
+    w = r.section(data, "wing", {"panels", "core_radius", "camber"}, required=False)
     pan = r.section(w, "wing.panels", {"chordwise", "spanwise", "spacing"}, required=False)
     nc = r.num(pan, "wing.panels.chordwise", default=4, lo=1, integer=True)
     ns = r.num(pan, "wing.panels.spanwise", default=10, lo=1, integer=True)
@@ -537,7 +660,8 @@ def _parse_butterfly(data: dict, r: _Reader):
         spacing=spacing, density=rho, speed=speed, viscosity=nu, joints=joints, period=period,
         steps_per_period=spp, periods=periods, warmup_periods=warm, shed_per_period=shed,
         wake_periods=wake_periods, core_radius=core, shed_offset=offset, thorax=thorax,
-        thorax_rates=rates, arch=arch, raw=data, vortex=vortex, warmup_path=path)
+        thorax_rates=rates, arch=arch, raw=data, vortex=vortex, warmup_path=path,
+        camber=_camber(r, w, period, pf))
     if "search" in data:              # read by trim; checked here so that run finds a typo
         from .studies.periodic import parse_search
 

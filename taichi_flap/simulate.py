@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import aero, snapshots, wing
+from . import aero, camber, snapshots, wing
 from .errors import NumericalError
 from .scene import WingScene
 
@@ -59,6 +59,10 @@ def run_wing(scene: WingScene, progress=None, recorder=None) -> WingRun:
     snapshots.Recorder that takes the snapshots it wants."""
     t_wall = time.perf_counter()
     vl, X_W = build(scene)
+    # the wing frame is the planform frame here (kinematics.py), so the kernel's flat normal is
+    # +z_W: the camber's sign +1
+    shape = None if scene.camber is None else camber.Sampler(
+        scene.camber, X_W, vl.cfg.span_fraction or np.full(scene.ns, 0.5))
     q, S, c = reference(scene)
     m = scene.motion
     n_steps = scene.steps
@@ -71,7 +75,7 @@ def run_wing(scene: WingScene, progress=None, recorder=None) -> WingRun:
         t = n * scene.dt
         X, Xd = m.place(X_W, t)
         try:
-            res = vl.evaluate(X, Xd)
+            res = vl.evaluate(X, Xd, None if shape is None else shape.sample(t))
             if recorder is not None:
                 recorder.commit(n, vl, res, X, snapshots.no_body)
             else:
@@ -86,7 +90,7 @@ def run_wing(scene: WingScene, progress=None, recorder=None) -> WingRun:
         done = n + 1
         if progress is not None:
             progress(done, n_steps)
-        if m.kind == "steady" and n >= per_chord:
+        if m.kind == "steady" and n >= per_chord and not (shape is not None and scene.camber.varies):
             cl_now, cl_then = table[n, 2], table[n - per_chord, 2]
             # relative change, with a floor so that a wing at zero lift converges too
             if abs(cl_now - cl_then) < STEADY_TOL * max(abs(cl_now), 1e-3):
@@ -123,7 +127,8 @@ def summarise(scene: WingScene, vl, table, wall, error, converged) -> dict:
             "density": scene.density, "speed": scene.speed, "dt": scene.dt,
             "duration": scene.duration, "shed_every": scene.shed_every,
             "free_wake": scene.free_wake, "wake_rows": vl.cap, "core_radius": scene.core_radius,
-            "arch": scene.arch, "alpha_deg": math.degrees(m.alpha), **scene.vortex.summary(),
+            "arch": scene.arch, "alpha_deg": math.degrees(m.alpha),
+            "camber": camber.summary(scene.camber), **scene.vortex.summary(),
         },
         "mesh": {
             "chordwise": scene.nc, "spanwise": scene.ns, "spacing": scene.spacing,

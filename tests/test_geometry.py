@@ -14,17 +14,22 @@ from taichi_flap.kernels.geometry import panel_geometry  # noqa: E402
 AR, CHORD = 6.0, 0.4  # semispan s = AR c / 2 = 1.2 m
 
 
-def geometry(X, Xd=None, s_frac=None):
-    """Run panel_geometry on the grid X (3, nc+1, ns+1) and return a dict of its outputs."""
+def geometry(X, Xd=None, s_frac=None, cz_ring=None, cz_pan=None):
+    """Run panel_geometry on the grid X (3, nc+1, ns+1) (camber cz_ring, cz_pan: zeros, a
+    flat wing) and return a dict of its outputs."""
     X = np.ascontiguousarray(X, dtype=np.float64)
     nc, ns = X.shape[1] - 1, X.shape[2] - 1
     Xd = np.zeros_like(X) if Xd is None else np.ascontiguousarray(Xd, dtype=np.float64)
     s_frac = np.full(ns, 0.5) if s_frac is None else np.ascontiguousarray(s_frac, dtype=np.float64)
     o = dict(ring=np.full((3, nc + 1, ns + 1), np.nan), ring_d=np.full((3, nc + 1, ns + 1), np.nan),
              colloc=np.full((3, nc * ns), np.nan), colloc_d=np.full((3, nc * ns), np.nan),
-             normal=np.full((3, nc * ns), np.nan), area=np.full(nc * ns, np.nan))
-    panel_geometry(X, Xd, s_frac, o["ring"], o["ring_d"], o["colloc"], o["colloc_d"],
-                   o["normal"], o["area"])
+             normal=np.full((3, nc * ns), np.nan), area=np.full(nc * ns, np.nan),
+             lift=np.full((3, nc * ns), np.nan))
+    cz_ring = np.zeros((2, nc + 1, ns + 1)) if cz_ring is None else cz_ring
+    cz_pan = np.zeros((5, nc * ns)) if cz_pan is None else cz_pan
+    panel_geometry(X, Xd, s_frac, np.ascontiguousarray(cz_ring, dtype=np.float64),
+                   np.ascontiguousarray(cz_pan, dtype=np.float64), o["ring"], o["ring_d"],
+                   o["colloc"], o["colloc_d"], o["normal"], o["area"], o["lift"])
     return o
 
 
@@ -181,3 +186,67 @@ def test_rigid_body_velocity_field_is_interpolated_exactly():
     np.testing.assert_allclose(o["ring"][:, :nc], 0.75 * X[:, :nc] + 0.25 * X[:, 1:], rtol=0,
                                atol=1e-15)
     np.testing.assert_allclose(o["ring"][:, nc], X[:, nc], rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("mirror", [False, True])
+def test_camber_puts_rings_collocation_points_and_normals_on_the_moving_surface(mirror):
+    """A time-varying two-plane camber on a swept, tapered outline, placed by a rigid motion
+    (rotation R, translation p, angular velocity w, velocity v): every ring vertex and
+    collocation point is the placed point of the camber surface z_c(x, y, t) in the planform
+    frame, its velocity is the rigid velocity plus the deformation rate R z_t e_z, each normal
+    is the placed surface normal (-z_x, -z_y, 1) and each area the flat one times the metric.
+    mirror: the butterfly's wing frame, whose chord runs along -x (the kernel's flat normal is
+    then -z_P, and the sampler's sign -1 says so)."""
+    from taichi_flap import butterfly, camber
+    from taichi_flap.trajectory import Fourier
+
+    pf = butterfly.planform()
+    nc, ns = 4, 6
+    X_P, frac = wing.mesh(pf, nc, ns)
+    cam = camber.Camber("two_plane", {"front": Fourier(0.1, (0.2,), (), 0.1),
+                                      "rear": Fourier(0.25, (), (-0.1,), 0.1),
+                                      "fold_root": camber.constant(0.3),
+                                      "fold_tip": camber.constant(0.55),
+                                      "sharpness": camber.constant(4.0)})
+    sign = -1.0 if mirror else 1.0
+    Mr = np.diag([sign, 1.0, 1.0])
+    s = camber.Sampler(cam, X_P, frac, sign=sign)
+    t = 0.031
+    cz_ring, cz_pan = s.sample(t)
+    R = rotation([0.3, -0.5, 0.8], 0.7)
+    p = np.array([0.01, -0.02, 0.03])
+    w = np.array([4.0, -7.0, 2.0])
+    v = np.array([0.5, 0.1, -0.3])
+    place = lambda r_P: (R @ Mr @ r_P) + p[:, None]                  # noqa: E731
+    X = place(X_P.reshape(3, -1)).reshape(X_P.shape)
+    Xd = (np.cross(w, (X.reshape(3, -1) - p[:, None]).T).T + v[:, None]).reshape(X.shape)
+    o = geometry(X, Xd, frac, cz_ring, cz_pan)
+    par, rates = cam.values(t)
+    e = 1e-30
+    for pts, got, got_d in ((slice(0, s.n_ring), o["ring"].reshape(3, -1),
+                             o["ring_d"].reshape(3, -1)),
+                            (slice(s.n_ring, s.n_ring + s.n_pan), o["colloc"], o["colloc_d"])):
+        x, y = s.x[pts], s.y[pts]
+        z = np.real(s.height(x, y, par))
+        zt = np.imag(s.height(x, y, {k: q + 1j * e * rates[k] for k, q in par.items()})) / e
+        want = place(np.stack([x, y, z]))
+        want_d = (np.cross(w, (want - p[:, None]).T).T + v[:, None]
+                  + R @ Mr @ np.stack([0 * z, 0 * z, zt]))
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(got_d, want_d, rtol=0, atol=1e-13)
+    col = slice(s.n_ring, s.n_ring + s.n_pan)
+    x, y = s.x[col], s.y[col]
+    zx = np.imag(s.height(x + 1j * e, y, par)) / e
+    zy = np.imag(s.height(x, y + 1j * e, par)) / e
+    up = np.stack([-zx, -zy, np.ones_like(zx)]) / np.sqrt(1 + zx ** 2 + zy ** 2)
+    want_n = sign * (R @ Mr @ up)        # the kernel's normal: +z_P, or -z_P when mirrored
+    np.testing.assert_allclose(o["normal"], want_n, rtol=0, atol=1e-14)
+    flat = geometry(X, Xd, frac)
+    np.testing.assert_allclose(o["area"], flat["area"] * np.sqrt(1 + zx ** 2 + zy ** 2),
+                               rtol=1e-14)
+    # the centre (where the unsteady load acts) is lifted onto the surface too
+    cen = slice(s.n_ring + s.n_pan, None)
+    z_c = np.real(s.height(s.x[cen], s.y[cen], par))
+    centre = 0.25 * (X[:, :-1, :-1] + X[:, 1:, :-1] + X[:, :-1, 1:] + X[:, 1:, 1:])
+    np.testing.assert_allclose(centre.reshape(3, -1) + o["lift"],
+                               place(np.stack([s.x[cen], s.y[cen], z_c])), rtol=0, atol=1e-15)
