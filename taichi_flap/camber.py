@@ -70,7 +70,8 @@ class Camber:
         f = self.params[name]
         if not (f.cos or f.sin):
             return f.mean, f.mean
-        return f.extremes()
+        # 16 samples per period of the highest harmonic at least: none is seen only at its zeros
+        return f.extremes(max(2000, 16 * max(len(f.cos), len(f.sin))))
 
 
 def summary(cam: Camber | None) -> dict | None:
@@ -134,7 +135,8 @@ class Sampler:
 
     X_P: (3, nc+1, ns+1) the flat mesh in the planform frame (wing.mesh: i chordwise from the
     leading edge, j spanwise), s_frac (ns,) the collocation points' spanwise fractions;
-    sign: +1 when the kernel's flat normal is +z_P (a grid with i along +x, j along +y in a
+    planform: the wing.Planform the mesh was made from (the two-plane fold's root and tip
+    chords); sign: +1 when the kernel's flat normal is +z_P (a grid with i along +x, j along +y in a
     right-handed placement: the wing model), -1 when the placement mirrors the chord (the
     butterfly's wing frame has the chord along -x_W, so the kernel's normal is -z_P).
 
@@ -142,7 +144,8 @@ class Sampler:
     stations, so that a sample sits on the lattice it is for.
     """
 
-    def __init__(self, camber: Camber, X_P: np.ndarray, s_frac, sign: float = 1.0):
+    def __init__(self, camber: Camber, X_P: np.ndarray, s_frac, sign: float = 1.0,
+                 planform=None):
         self.camber = camber
         self.sign = float(sign)
         nc, ns = X_P.shape[1] - 1, X_P.shape[2] - 1
@@ -150,9 +153,20 @@ class Sampler:
         y = X_P[1, 0]                                   # the stations, root to tip (or -s..s)
         order = np.argsort(np.abs(y), kind="stable")
         ay, keep = np.unique(np.abs(y)[order], return_index=True)
-        self.y_st = ay
-        self.le_st = X_P[0, 0][order][keep]
-        self.c_st = (X_P[0, nc] - X_P[0, 0])[order][keep]
+        le, c = X_P[0, 0][order][keep], (X_P[0, nc] - X_P[0, 0])[order][keep]
+        if ay[0] > 0.0:
+            # a full span of an odd strip count: the strip across the root has its edges'
+            # leading edge and chord all the way (the lattice is linear between its vertices)
+            ay, le, c = np.r_[0.0, ay], np.r_[le[0], le], np.r_[c[0], c]
+        self.y_st, self.le_st, self.c_st = ay, le, c
+        # the two-plane fold's ends: on the outline's own root and tip chords (a straight line
+        # in the wing frame, as the scene checks it), or the mesh's end stations
+        if planform is not None:
+            s = planform.semispan
+            self._fold_ends = (float(planform.x_le(0.0)), float(planform.chord(0.0)),
+                               float(planform.x_le(s)), float(planform.chord(s)), s)
+        else:
+            self._fold_ends = (le[0], c[0], le[-1], c[-1], ay[-1])
         # the kernel's points in P (kernels/geometry.py): ring vertices, collocation points,
         # centres; their (x, y)
         i0 = np.minimum(np.arange(nc + 1), nc - 1)
@@ -198,9 +212,9 @@ class Sampler:
         if kind != "two_plane":
             return c * _section(kind, xi, p)
         # the fold: a straight line x_f(y) between its chord fractions at the root and tip
-        s = self.y_st[-1]
-        xf0 = self.le_st[0] + p["fold_root"] * self.c_st[0]
-        xf1 = self.le_st[-1] + p["fold_tip"] * self.c_st[-1]
+        le0, c0, le1, c1, s = self._fold_ends
+        xf0 = le0 + p["fold_root"] * c0
+        xf1 = le1 + p["fold_tip"] * c1
         tan_sweep = (xf1 - xf0) / s
         cos_sweep = 1.0 / np.sqrt(1.0 + tan_sweep * tan_sweep)
         fold_xi = (xf0 + tan_sweep * ay - le) / c
@@ -223,6 +237,7 @@ class Sampler:
         cz_ring = sg * np.stack([z[:nr], zt[:nr]]).reshape(2, self.nc + 1, self.ns + 1)
         col = slice(nr, nr + npn)
         cz_pan = sg * np.stack([z[col], zt[col], zx[col], zy[col], z[nr + npn:]])
+        cz_ring.flags.writeable = cz_pan.flags.writeable = False    # the kept sample is shared
         self._last = (t, (cz_ring, cz_pan))
         return cz_ring, cz_pan
 

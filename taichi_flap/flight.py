@@ -130,7 +130,8 @@ class Coupled:
         # so the kernel's flat normal is -z_W = -z_P: sign -1. The multibody keeps the flat
         # plate's inertia (as the paper does: the camber is a prescribed shape of the surface)
         self.shape = None if sc.camber is None else camber.Sampler(
-            sc.camber, wing.mesh(sc.planform, sc.nc, sc.ns, sc.spacing)[0], frac, sign=-1.0)
+            sc.camber, wing.mesh(sc.planform, sc.nc, sc.ns, sc.spacing)[0], frac, sign=-1.0,
+            planform=sc.planform)
         self.joints = trajectory.Stacked(sc.joints[name] for name in JOINTS)
         self.steps = 0                 # committed steps
         self.pending = None            # loads of the last kept evaluation

@@ -101,6 +101,23 @@ def test_sampled_rates_and_slopes_are_the_derivatives(cam):
     np.testing.assert_allclose(pan[3], fdy, rtol=0, atol=1e-6)
 
 
+def test_samples_sit_on_the_lattice_of_a_full_span_with_an_odd_strip_count():
+    """A full-span swept, tapered outline with 5 strips has no station at the root: the strip
+    across it keeps its edges' leading edge and chord (the lattice is linear between its
+    vertices), and every collocation point's height is the camber at its own chord fraction
+    (i + 3/4) / nc of its own local chord, the root strip's included."""
+    pf = wing.outline([[0.0, 0.0], [0.5, 0.3], [1.0, 0.6]], [[0.0, 1.0], [0.5, 1.1], [1.0, 1.0]])
+    nc, ns, h = 4, 5, 0.05
+    X, frac = wing.mesh(pf, nc, ns, full_span=True)
+    s = camber.Sampler(camber.Camber("parabolic", {"height": C(h)}), X, frac, planform=pf)
+    _, pan = s.sample(0.0)
+    chord = X[0, nc] - X[0, 0]
+    c_col = (1.0 - frac) * chord[:-1] + frac * chord[1:]
+    xi = (np.arange(nc) + 0.75) / nc
+    want = c_col[None, :] * 4.0 * h * (xi * (1.0 - xi))[:, None]
+    np.testing.assert_allclose(pan[0], want.ravel(), rtol=0, atol=1e-15)
+
+
 # ---------------------------------------------------------------- thin-airfoil limit
 
 
@@ -268,6 +285,27 @@ def test_butterfly_with_camber_held_at_zero_is_the_flat_wing_bit_for_bit(tmp_pat
         np.testing.assert_array_equal(flight.run(sc).table, flat)
 
 
+def test_butterfly_wing_cambered_dorsally_lifts_in_the_tunnel():
+    """The tethered butterfly with its wings held still in the plane of the body at zero
+    pitch: the flat wing reads no lift, a wing cambered convex dorsally (parabolic, 0.03 c) a
+    positive one, as a cambered airfoil lifts towards its convex side (measured 0.62 mN after
+    two periods; -0.62 mN for the camber turned ventral). The order of magnitude is
+    lifting-line's, q S 2 pi (2 h) AR / (AR + 2) = 0.88 mN at AR 3.4, which the growing wake
+    of an impulsive start approaches from below. A sign error in the butterfly's mirrored wing
+    frame would read a negative lift."""
+    still = {"mean": 0.0, "cos": [], "sin": []}
+    held = {"kinematics": {"joints": {j: still for j in ("beta", "th_a", "eta", "th")}},
+            "thorax": {"pitch_deg": 0.0},
+            "time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1}}
+    lifts = []
+    for cam in (None, {"kind": "parabolic", "height": 0.03}):
+        over = held if cam is None else scene.merge(held, {"wing": {"camber": cam}})
+        run = flight.run(scene.load("scenes/tethered.yaml", over))
+        lifts.append(run.table[-1, list(run.columns).index("L")])
+    assert abs(lifts[0]) < 1e-9
+    assert 0.3e-3 < lifts[1] < 1.2e-3, lifts
+
+
 # ---------------------------------------------------------------- bad blocks
 
 
@@ -285,6 +323,9 @@ BAD = [
     ({"kind": "parabolic", "height": 0.1, "span": 2}, "wing.camber.span"),
     ("flat", "wing.camber"),
     ({"kind": "parabolic", "height": "0.1"}, "wing.camber.height"),
+    # a harmonic so high that 2000 samples would see only its zeros
+    ({"kind": "parabolic", "height": {"mean": 0.3, "sin": [0.0] * 999 + [0.3]}},
+     "wing.camber.height"),
 ]
 
 
