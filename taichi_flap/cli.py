@@ -160,7 +160,14 @@ def _positive_int(text: str) -> int:
 
 
 def main(argv=None) -> int:
-    p = _Parser(prog="python -m taichi_flap", description=__doc__.splitlines()[0])
+    from . import __version__
+
+    p = _Parser(prog="python -m taichi_flap",
+                description="Flapping flight by an unsteady vortex-ring panel method: run a "
+                            "scene, study its convergence, search a periodic flight, draw its "
+                            "flow. Exit status: 0 done, 1 a numerical failure (what was "
+                            "computed is written), 2 bad input.")
+    p.add_argument("--version", action="version", version=f"taichi_flap {__version__}")
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run a scene file")
     r.add_argument("scene", help="scene YAML file")

@@ -23,11 +23,14 @@ _THREADS: int | None = None     # Taichi's CPU threads, as initialised
 
 
 def ensure(arch: str = "cpu", quiet: bool = False) -> str:
-    """Initialise Taichi once and return the backend in use ("cpu", "cuda" or "vulkan").
+    """Initialise Taichi once and return the backend in use ("cpu" or "cuda").
 
-    arch: "cpu" or "gpu". "gpu" tries CUDA, then Vulkan; when neither is there it says so in
-    one line on stderr and runs on the CPU. A second call is a no-op that returns the backend
-    chosen first (Taichi cannot be re-initialised without losing every kernel).
+    arch: "cpu" or "gpu". "gpu" means CUDA; where there is none it says so in one line on
+    stderr (Taichi's own warnings of the probe held back) and runs on the CPU. Not Vulkan:
+    Taichi 1.7 does not compile the solver's kernels for it (measured with Mesa's Vulkan
+    driver: "offload.cpp Begin fails" at the first kernel). A second call is a no-op that
+    returns the backend chosen first (Taichi cannot be re-initialised without losing every
+    kernel).
     """
     global _ARCH
     if _ARCH is not None:
@@ -36,25 +39,36 @@ def ensure(arch: str = "cpu", quiet: bool = False) -> str:
         raise ValueError(f"arch must be 'cpu' or 'gpu', got {arch!r}")
     common = dict(default_fp=ti.f64, default_ip=ti.i32)
     if arch == "gpu":
-        for name, backend in (("cuda", ti.cuda), ("vulkan", ti.vulkan)):
+        if _has_cuda():
             try:
-                _init(arch=backend, **common)
-            except Exception:  # noqa: BLE001 - any failure means "not this backend"
-                continue
-            if ti.lang.impl.current_cfg().arch == backend:
-                _ARCH = name
-                # one GPU thread would crawl through the loops serialised for the CPU
-                from .kernels import settings
-                settings.SERIAL_LIGHT = False
-                return _ARCH
+                _init(arch=ti.cuda, **common)
+            except Exception:  # noqa: BLE001 - any failure means "no CUDA here"
+                pass
+            else:
+                if ti.lang.impl.current_cfg().arch == ti.cuda:
+                    _ARCH = "cuda"
+                    # one GPU thread would crawl through the loops serialised for the CPU
+                    from .kernels import settings
+                    settings.SERIAL_LIGHT = False
+                    return _ARCH
         if not quiet:
-            print("taichi_flap: no GPU backend (CUDA or Vulkan) available; running on the CPU",
-                  file=sys.stderr)
+            print("taichi_flap: no CUDA GPU available; running on the CPU", file=sys.stderr)
     global _THREADS
     _THREADS = cpu_threads(quiet)
     _init(arch=ti.cpu, cpu_max_num_threads=_THREADS, **common)
     _ARCH = "cpu"
     return _ARCH
+
+
+def _has_cuda() -> bool:
+    """Whether Taichi finds a CUDA driver, without its warnings when it does not."""
+    from taichi.lang import misc
+
+    ti.set_logging_level(ti.ERROR)
+    try:
+        return bool(misc.is_arch_supported(ti.cuda))
+    finally:
+        ti.set_logging_level(os.environ.get("TI_LOG_LEVEL", "warn"))
 
 
 THREADS_ENV = "TAICHI_FLAP_THREADS"

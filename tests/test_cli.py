@@ -216,3 +216,21 @@ def test_compare_overlays_runs_and_rejects_what_is_not_a_butterfly_run(tmp_path,
         assert cli.main(argv) == 2
         err = capsys.readouterr().err
         assert err.startswith("error:") and len(err.strip().splitlines()) == 1
+
+
+def test_version_and_help_are_plain_text(capsys):
+    """--version names the package's version; --help (top level and every command) carries no
+    reStructuredText markup (``...``) and exits 0."""
+    import taichi_flap
+
+    with pytest.raises(SystemExit) as e:
+        cli.main(["--version"])
+    assert e.value.code == 0
+    assert capsys.readouterr().out.strip() == f"taichi_flap {taichi_flap.__version__}"
+    for argv in (["--help"], *([c, "--help"] for c in ("run", "converge", "trim", "floquet",
+                                                       "compare", "field", "render"))):
+        with pytest.raises(SystemExit) as e:
+            cli.main(argv)
+        assert e.value.code == 0
+        text = capsys.readouterr().out
+        assert "usage:" in text and "``" not in text, argv

@@ -20,7 +20,24 @@ def test_gpu_request_falls_back_to_the_cpu_with_one_line():
                        timeout=120)
     assert r.returncode == 0
     backend = r.stdout.strip().splitlines()[-1]
-    assert backend in ("cpu", "cuda", "vulkan")
+    assert backend in ("cpu", "cuda")
     if backend == "cpu":
-        lines = [ln for ln in r.stderr.splitlines() if "GPU" in ln]
-        assert len(lines) == 1 and "running on the CPU" in lines[0]
+        # our one line, and no Taichi warning of the probe before it
+        assert r.stderr.strip().splitlines() == [
+            "taichi_flap: no CUDA GPU available; running on the CPU"], r.stderr
+
+
+def test_a_run_asked_for_a_gpu_runs_on_what_there_is(tmp_path):
+    """`run --arch gpu` finishes (on the CPU where there is no CUDA: no Vulkan device, not
+    even Mesa's software one, is taken for a GPU) and summary.json records the backend used;
+    quiet, it says nothing (runtime.ensure's one line is the test above)."""
+    import json
+
+    out = tmp_path / "o"
+    r = subprocess.run([sys.executable, "-m", "taichi_flap", "run",
+                        "scenes/validation/steady_ar1.yaml", "--arch", "gpu", "--quiet", "-o",
+                        str(out)], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    used = json.loads((out / "summary.json").read_text())["backend"]
+    assert used["requested"] == "gpu" and used["used"] in ("cpu", "cuda")
+    assert r.stderr == ""               # --quiet: not a word, Taichi's warnings included

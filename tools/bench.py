@@ -82,7 +82,7 @@ SCENE = ROOT / "scenes" / "validation" / "impulsive_ar8.yaml"
 
 from taichi_flap import runtime  # noqa: E402
 
-# the only ti.init: float64, the CPU with all cores, or with --gpu CUDA (then Vulkan); the
+# the only ti.init: float64, the CPU with all cores, or with --gpu CUDA; the
 # header prints the backend that ran (a missing GPU falls back to the CPU with one line)
 runtime.ensure("gpu" if "--gpu" in sys.argv[1:] else "cpu")
 
@@ -546,7 +546,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="small sizes, about 20 s")
     ap.add_argument("--gpu", action="store_true",
-                    help="run on the GPU (CUDA, then Vulkan); compare with a CPU run")
+                    help="run on the GPU (CUDA); compare with a CPU run")
     args = ap.parse_args(argv)
     if args.quick:
         n = m = 2048

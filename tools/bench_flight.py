@@ -93,7 +93,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--gpu", action="store_true", help="run on the GPU (CUDA, then Vulkan)")
+    ap.add_argument("--gpu", action="store_true", help="run on the GPU (CUDA)")
     args = ap.parse_args()
     spp = 100 if args.quick else 1000
     for name in ("tethered", "free_flight"):      # compile the kernels
