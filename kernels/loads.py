@@ -105,6 +105,8 @@ def load_loop(X: ti.template(), lift: ti.template(), ring: ti.template(), mid: t
         centre = ti.Vector([0.0, 0.0, 0.0])
         for k in ti.static(range(3)):
             centre[k] = 0.25 * (X[k, i, j] + X[k, i + 1, j] + X[k, i, j + 1] + X[k, i + 1, j + 1])
+        # a branch, not an added zero: the flat wing's moments stay those of the code before
+        # camber bit for bit (an unconditional sum let the compiler round them differently)
         if lift[0, p] != 0.0 or lift[1, p] != 0.0 or lift[2, p] != 0.0:
             for k in ti.static(range(3)):
                 centre[k] += lift[k, p]

@@ -89,11 +89,6 @@ def constant(value: float, period: float = 1.0) -> trajectory.Fourier:
     return trajectory.Fourier(float(value), (), (), period)
 
 
-def _where(cond, a, b):
-    """np.where that keeps complex parts (cond on real parts)."""
-    return np.where(cond, a, b)
-
-
 def _interp(y, yp, fp):
     """Piecewise-linear interpolation of fp (k,) over increasing yp (k,) at y, analytic in y
     (complex y allowed: the segment is chosen by the real part; the ends extrapolate)."""
@@ -110,7 +105,7 @@ def _section(kind: str, xi, p: dict, fold_xi=None, cos_sweep=None):
         m, pp = p["max"], p["position"]
         front = m / pp ** 2 * (2.0 * pp * xi - xi ** 2)
         rear = m / (1.0 - pp) ** 2 * ((1.0 - 2.0 * pp) + 2.0 * pp * xi - xi ** 2)
-        return _where(np.real(xi) < np.real(pp), front, rear)
+        return np.where(np.real(xi) < np.real(pp), front, rear)
     # two_plane: the conic through P0 = (0, a0), P1 = (xf, 0), P2 = (1, a2), weight w
     xf, w = fold_xi, p["sharpness"]
     a0 = -np.tan(p["front"]) * cos_sweep * xf
@@ -120,11 +115,11 @@ def _section(kind: str, xi, p: dict, fold_xi=None, cos_sweep=None):
     qa, qb, qc = b0 - 2.0 * b1 + b2, 2.0 * (b1 - b0), b0
     root = np.sqrt(qb * qb - 4.0 * qa * qc)
     # the root in [0, 1] without cancellation: qb >= 0 for xi <= xf, and x(tau) is monotone
-    q = -0.5 * (qb + _where(np.real(qb) >= 0.0, root, -root))
+    q = -0.5 * (qb + np.where(np.real(qb) >= 0.0, root, -root))
     with np.errstate(divide="ignore", invalid="ignore"):
         t1 = qc / q
         t2 = q / qa
-    tau = _where((np.real(t1) >= -1e-12) & (np.real(t1) <= 1.0 + 1e-12), t1, t2)
+    tau = np.where((np.real(t1) >= -1e-12) & (np.real(t1) <= 1.0 + 1e-12), t1, t2)
     u = 1.0 - tau
     den = u * u + 2.0 * w * tau * u + tau * tau
     return (u * u * a0 + tau * tau * a2) / den
@@ -200,7 +195,7 @@ class Sampler:
 
     def planform(self, y):
         """(|y|, leading edge x, chord) at span stations y (m), analytic in y."""
-        ay = _where(np.real(y) < 0.0, -y, y)
+        ay = np.where(np.real(y) < 0.0, -y, y)
         return ay, _interp(ay, self.y_st, self.le_st), _interp(ay, self.y_st, self.c_st)
 
     def height(self, x, y, p: dict, geo=None):

@@ -420,14 +420,15 @@ def _fourier(r: _Reader, d, key: str, period: float):
     return Fourier(*_harmonics(r, d, key, "degrees", math.pi / 180.0), period)
 
 
-# the camber blocks: kind -> {key: (parameter, unit, scale to SI)} (taichi_flap.camber)
+# the camber blocks: kind -> {key: (parameter, unit, scale to SI, default or None: required)}
+# (taichi_flap.camber)
 _CAMBER_KEYS = {
-    "parabolic": {"height": ("height", "a chord fraction h/c", 1.0)},
-    "naca4": {"max": ("max", "a chord fraction m", 1.0),
-              "position": ("position", "a chord fraction p", 1.0)},
-    "two_plane": {"front_deg": ("front", "degrees", math.pi / 180.0),
-                  "rear_deg": ("rear", "degrees", math.pi / 180.0),
-                  "sharpness": ("sharpness", "a weight >= 1", 1.0)},
+    "parabolic": {"height": ("height", "a chord fraction h/c", 1.0, None)},
+    "naca4": {"max": ("max", "a chord fraction m", 1.0, None),
+              "position": ("position", "a chord fraction p", 1.0, None)},
+    "two_plane": {"front_deg": ("front", "degrees", math.pi / 180.0, 0.0),
+                  "rear_deg": ("rear", "degrees", math.pi / 180.0, 0.0),
+                  "sharpness": ("sharpness", "a weight >= 1", 1.0, 2.0)},
 }
 CAMBER_HEIGHT_MAX = 0.5       # |h|, |m| at most, chord fractions
 CAMBER_PLANE_MAX_DEG = 45.0   # |front|, |rear| below: steeper planes fold the wing
@@ -466,8 +467,7 @@ def _camber(r: _Reader, w: dict, period, planform):
     if "period" in cd:
         period = r.num(cd, f"{key}.period", lo=0.0, lo_open=True, hi=1e6)
     params = {}
-    for k, (name, unit, scale) in keys.items():
-        default = {"sharpness": 2.0}.get(name, 0.0 if kind == "two_plane" else None)
+    for k, (name, unit, scale, default) in keys.items():
         if k not in cd:
             if default is None:
                 r.fail(f"{key}.{k}", f"missing (expected {unit}, or a series of it)")

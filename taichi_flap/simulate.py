@@ -62,8 +62,7 @@ def run_wing(scene: WingScene, progress=None, recorder=None) -> WingRun:
     # the wing frame is the planform frame here (kinematics.py), so the kernel's flat normal is
     # +z_W: the camber's sign +1
     shape = None if scene.camber is None else camber.Sampler(
-        scene.camber, X_W, vl.cfg.span_fraction or np.full(scene.ns, 0.5),
-        planform=scene.planform)
+        scene.camber, X_W, vl.cfg.span_fraction, planform=scene.planform)
     q, S, c = reference(scene)
     m = scene.motion
     n_steps = scene.steps

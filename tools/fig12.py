@@ -118,12 +118,11 @@ def main(argv=None) -> int:
         ex.close()
     out = Path(args.outdir)
     out.mkdir(parents=True, exist_ok=True)
-    means = {}
+    means, curves = {}, {}
     for level, which, phase, beta, L, D, M in results:
         means.setdefault(level, {})[which] = [float(np.mean(v)) for v in (L, D, M)]
         if level == "shipped":
-            means.setdefault("_curves", {})[which] = (phase, beta, L, D, M)
-    curves = means.pop("_curves")
+            curves[which] = (phase, beta, L, D, M)
     figure(curves, out / "fig12.png")
     # the paper's reading (sec. 4.3): more lift in the downstroke, less drag late in the upstroke
     phase, beta = curves["flat"][0], curves["flat"][1]

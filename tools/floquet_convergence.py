@@ -50,9 +50,7 @@ def main(argv=None) -> int:
     mu = {k: np.array([complex(*m["mu"]) for m in v["modes"]]) for k, v in res.items()}
     worst = 0.0
     rows = []
-    for m in mu["base"]:
-        if abs(m) <= 0.1:
-            continue
+    for m in (complex(*d["mu"]) for d in res["base"]["dominant"]):
         row = {"mu": [m.real, m.imag], "abs": abs(m)}
         for k in ("dt/2", "fd/2"):
             other = mu[k][np.argmin(np.abs(mu[k] - m))]

@@ -341,9 +341,9 @@ class Cost:
         return np.array(r)
 
     def terms(self, out: dict) -> dict:
-        t = {s: self.Q[s] * (out[f"end.{s}"] - out[f"start.{s}"]) ** 2 for s in STATES}
-        t["energy"] = self.R * max(out["loss"], 0.0)     # as in the residual
-        return t
+        """Each term of J: the residuals squared, by name."""
+        r = self.residuals(out)
+        return dict(zip(STATES + ("energy",), (r * r).tolist()))
 
 
 def within(out: dict, fraction: float = 1.0) -> bool:
@@ -474,7 +474,8 @@ def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
         w, best = res.w, res
         # fly the best again, whole, for the record and the next round's warm-up path
         folder = outdir / f"round_{k}"
-        cols, table, err = executor.submit(fly, job(w), str(folder)).result()
+        best_job = job(w)
+        cols, table, err = executor.submit(fly, best_job, str(folder)).result()
         if err is not None or table.shape[0] < base.steps_per_period + 1:
             raise RuntimeError(f"round {k}: the best flight failed when flown again: {err}")
         idx = {c: i for i, c in enumerate(cols)}
@@ -482,7 +483,7 @@ def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
         tq = table[:m + 1, idx["t"]]
         q = np.stack([table[:m + 1, idx[c]] for c in ("x", "z", "th_t")])
         flown = trajectory.fit_path(tq, q, base.period, PATH_HARMONICS)
-        mismatch = _path_mismatch(job(w)[0].warmup_path, tq, q)
+        mismatch = _path_mismatch(best_job[0].warmup_path, tq, q)
         rounds.append({"round": k, "J": res.J, "iterations": res.iterations,
                        "evaluations": res.evaluations, "from_log": res.resumed,
                        "status": res.status, "warmup": _warmup_name(path, k),

@@ -250,8 +250,7 @@ def run_levels(levels: Iterable[Level], workers: int | None = None, executor=Non
     if todo:
         own = executor is None
         if own:
-            n = min(workers or default_workers(), len(todo))
-            executor = InProcess() if n <= 1 else ProcessPool(n)
+            executor = executor_for(workers, None, len(todo))
         threads = getattr(executor, "threads", None)
         futures = {}
         try:

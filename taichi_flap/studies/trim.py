@@ -113,14 +113,13 @@ class Log:
                                            "columns": self.header}) + "\n")
 
     def _read(self):
-        good = 0                               # bytes of complete rows
         with open(self.path, "rb") as fh:
             lines = fh.read().split(b"\n")
         head = lines[0].decode().split(",") if lines else []
         if head != self.header:
             raise ValueError(f"{self.path}: the log of another search (its columns differ); "
                              "give another output folder")
-        good = len(lines[0]) + 1
+        good = len(lines[0]) + 1               # bytes of complete rows
         for raw in lines[1:-1]:                # the last piece follows the last newline
             row = next(csv.reader([raw.decode()]), [])
             if len(row) != len(self.header):
