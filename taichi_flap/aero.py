@@ -73,6 +73,7 @@ time since then old.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -476,6 +477,40 @@ class VortexLattice:
     def _current_line_c2(self, result: AeroLoads) -> np.ndarray:
         """Cores squared of the lines of the wing state ``result`` and the current wake."""
         return self._line_c2(result.line_c2[self.nc + 1])
+
+    # ------------------------------------------------------------------ checkpoints
+    _STATE_ARRAYS = ("wake_lines", "wake_gamma", "wake_age", "u_wake", "u_wake_prev",
+                     "u_moved", "gamma_prev")
+    _STATE_INTS = ("n_rows", "moved_rows", "moved_shed", "fresh_rows", "last_rollup", "steps")
+
+    def state(self) -> dict:
+        """Everything a committed step leaves for the next (wake, its velocity history, the
+        circulation history, counters, the last committed evaluation), as a flat dict of
+        NumPy arrays (copies) that ``restore`` takes back: with it a lattice continues
+        bitwise as the one it came from. The rest of the object is scratch that every
+        evaluation writes before it reads."""
+        out = {k: getattr(self, k).copy() for k in self._STATE_ARRAYS}
+        out.update({k: np.array(int(getattr(self, k))) for k in self._STATE_INTS})
+        if self.last is not None:
+            out.update({f"last.{f.name}": np.array(getattr(self.last, f.name))
+                        for f in dataclasses.fields(AeroLoads)})
+        return out
+
+    def restore(self, state: dict) -> None:
+        """Take back a ``state()`` of a lattice of the same configuration; ValueError when an
+        array has another shape (another scene's lattice)."""
+        for k in self._STATE_ARRAYS:
+            a = np.asarray(state[k])
+            if a.shape != getattr(self, k).shape:
+                raise ValueError(f"the checkpoint's {k} is {a.shape}, this lattice's "
+                                 f"{getattr(self, k).shape}")
+            np.copyto(getattr(self, k), a)
+        for k in self._STATE_INTS:
+            v = int(state[k])
+            setattr(self, k, bool(v) if k == "moved_shed" else v)
+        self.last = (AeroLoads(**{f.name: np.array(state[f"last.{f.name}"])
+                                  for f in dataclasses.fields(AeroLoads)})
+                     if "last.gamma" in state else None)
 
     # ------------------------------------------------------------------ queries
     def panels(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -6,29 +6,35 @@ exit status: load and validate a scene, run it (``simulate.run_wing`` for a wing
 there exactly as the command line does. The command line and the study runner call it.
 
 Errors: a bad scene raises SceneError (before anything runs); an output folder that cannot
-be created or written raises OutputError; a numerical failure does not raise: the run stops,
+be created or written, or that holds another run (without ``overwrite``), raises OutputError
+before anything is computed; a numerical failure does not raise: the run stops,
 ``Result.error`` names the step, and what was computed is in the result (and written).
+
+With an ``outdir`` the results are streamed there as they are computed and checkpointed
+(taichi_flap/run_folder.py); ``stop`` ends a run at the end of a step with what it has, and
+``resume=True`` continues a stopped or killed run from its checkpoint, bitwise as if it had
+not stopped (same scene, same backend).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
 
 from . import scene as scene_mod
-
-
-class OutputError(OSError):
-    """The output folder cannot be created, or the results cannot be written to it."""
+from . import scene_file
+from .run_folder import OutputError
 
 
 @dataclass(frozen=True, eq=False)
 class Result:
     """One run: ``summary`` (what summary.json holds), ``columns`` and ``table`` (one row per
-    step, what timeseries.csv holds), ``outdir`` (where it was written, or None), ``error``
-    (None, or the message of a numerical failure) and the validated ``scene``."""
+    step, what timeseries.csv holds), ``units`` (column -> unit, SI: angles in rad, "-" for a
+    count or a coefficient), ``outdir`` (where it was written, or None), ``error`` (None, or
+    the message of a numerical failure), ``interrupted`` (stopped by ``stop`` before its
+    end), ``figures`` (the paths of the pictures written) and the validated ``scene``."""
 
     summary: dict
     columns: tuple
@@ -36,6 +42,9 @@ class Result:
     outdir: Path | None
     error: str | None
     scene: Any = None
+    units: dict = field(default_factory=dict)
+    interrupted: bool = False
+    figures: tuple = ()
 
 
 def load(scene_or_path, overrides: dict | None = None):
@@ -55,90 +64,158 @@ def load(scene_or_path, overrides: dict | None = None):
     return scene_or_path
 
 
-def _recorder(sc, out):
+def _as_written(sc) -> str | None:
+    """The text of the scene's file as the user wrote it (None for a scene from a mapping,
+    or a file that is gone or no longer readable)."""
+    from .errors import SceneError
+
+    if sc.file.startswith("<"):
+        return None
+    try:
+        return scene_file.decode(scene_file.read_bytes(sc.file), sc.file)
+    except SceneError:             # gone or changed since it was read: not copied
+        return None
+
+
+def _recorder(sc, out, taken=()):
     """The snapshots.Recorder of a scene's output block (None without snapshots or a folder:
-    snapshots are files), the folder cleared of an earlier run's snapshots and pictures."""
+    snapshots are files)."""
     opts = sc.output
     if out is None or opts is None or not opts.snapshot_times:
         return None
-    from . import pictures, snapshots
+    from . import snapshots
 
-    pictures.clear(out)
     if isinstance(sc, scene_mod.WingScene):
         n_rec, model = sc.steps, "wing"
     else:
         n_rec, model = sc.periods * sc.steps_per_period + 1, "butterfly"
     return snapshots.Recorder(out, snapshots.schedule(opts.snapshot_times, sc.dt, n_rec), sc.dt,
-                              {"name": sc.name, "model": model}, opts.vtk)
+                              {"name": sc.name, "model": model}, opts.vtk, taken)
+
+
+def _digest(sc) -> str:
+    from .studies.runner import scene_digest
+
+    return scene_digest(sc.raw)
 
 
 def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool = True, *,
-        progress: Callable[[int, int], None] | None = None, arch: str | None = None) -> Result:
+        progress: Callable[[int, int], None] | None = None, arch: str | None = None,
+        stop: Callable[[], bool] | None = None, overwrite: bool = False, resume: bool = False,
+        checkpoint_every: float | None = None) -> Result:
     """Run one scene and return its Result.
 
     scene_or_path: a scene file, a scene mapping, or a scene from ``scene.load``.
     overrides: a nested mapping merged into the scene first (e.g. ``{"wing": {"panels":
     {"spanwise": 32}}}``).
-    outdir: when given, summary.json, timeseries.csv, scene.yaml (and for a butterfly its
-    figure) are written there, each atomically, as ``python -m taichi_flap run -o`` does,
-    with what the scene's ``output:`` block asks for (snapshots, fields, video, ParaView
-    files; without outdir it is not made).
+    outdir: when given, the run owns this folder (run_folder.py): summary.json,
+    timeseries.csv (streamed), scene.yaml (the file as written) and scene.resolved.yaml,
+    manifest.json, for a butterfly its figure, and what the scene's ``output:`` block asks
+    for (snapshots, fields, video, ParaView files; without outdir it is not made).
+    A folder that holds a previous run is refused unless ``overwrite`` (its files are then
+    removed first) or ``resume``.
     quiet: no notes on stderr (e.g. that no GPU was found).
     progress: called as progress(step, steps) after every step.
     arch: "cpu" or "gpu", instead of the scene's own ``arch``.
+    stop: called after every step; when it returns True the run ends there, writes what it
+    has with a checkpoint and returns with ``interrupted`` set.
+    resume: continue the run in ``outdir`` from its checkpoint (the same scene; OutputError
+    for another one or a folder without a checkpoint).
+    checkpoint_every: seconds between checkpoints (default monitor.CHECKPOINT_SECONDS; 0: only
+    when stopped).
 
     The first run initialises Taichi for the process (taichi_flap/runtime.py) and holds the
     BLAS behind NumPy to one thread from then on, for the caller's own NumPy too.
     """
+    from . import monitor as monitor_mod, run_folder
+
     sc = load(scene_or_path, overrides)
     out = Path(outdir) if outdir is not None else None
+    if resume and out is None:
+        raise ValueError("resume needs the outdir of the run to continue")
+    folder = None
+    ckpt = None
     if out is not None:
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise OutputError(f"cannot create the output folder {out}: "
-                              f"{exc.strerror or exc}") from None
+        folder = run_folder.claim(out, overwrite=overwrite, resume=resume)
+        ckpt = folder.checkpoint
+        if ckpt is not None and str(ckpt["scene_sha256"]) != _digest(sc):
+            raise OutputError(f"{out}: its checkpoint is of another scene than "
+                              f"{str(sc.file)[:80]} (resume with the scene and overrides it "
+                              "ran with: its scene.resolved.yaml)")
     from . import runtime
 
-    used = runtime.ensure(arch or sc.arch, quiet=quiet)
-    try:
-        recorder = _recorder(sc, out)
-    except OSError as exc:                      # an old run's pictures that cannot go
-        raise OutputError(f"cannot clear the old snapshots and pictures in {out}: "
-                          f"{exc.strerror or exc}") from None
-    if isinstance(sc, scene_mod.WingScene):
-        from . import simulate
+    requested = arch or sc.arch
+    used = runtime.ensure(requested, quiet=quiet)
+    if ckpt is not None and str(ckpt["backend"]) != used:
+        raise OutputError(f"{out}: its checkpoint was computed on {ckpt['backend']}, this "
+                          f"process runs on {used}: resume it on the same backend")
+    wing_model = isinstance(sc, scene_mod.WingScene)
+    if wing_model:
+        from . import simulate as loop
 
-        r = simulate.run_wing(sc, progress=progress, recorder=recorder)
-        columns = tuple(simulate.COLUMNS)
+        columns = tuple(loop.COLUMNS)
+        units = loop.units(sc)
+        period_steps = (int(round(sc.motion.period / sc.dt)) if sc.motion.periodic else None)
     else:
-        from . import flight
+        from . import flight as loop
 
-        r = flight.run(sc, progress=progress, recorder=recorder)
-        columns = tuple(r.columns)
+        columns = loop.columns(sc)
+        units = {c: loop.UNITS[c] for c in columns}
+        period_steps = sc.steps_per_period
     # what ran, not only what was asked: a GPU request falls back to the CPU where there is
     # none, and a process keeps the backend of its first run
-    r.summary["backend"] = {"requested": arch or sc.arch, "used": used,
-                            "cpu_threads": runtime.threads()}
+    extra = {"backend": {"requested": requested, "used": used,
+                         "cpu_threads": runtime.threads()}, "units": units}
+    recorder = _recorder(sc, out, () if ckpt is None else ckpt.get("recorder.taken", ()))
+    stream = None
+    if folder is not None:
+        stream = run_folder.Stream(folder, sc.name, columns, _as_written(sc), dict(sc.raw),
+                                   extra)
+        try:
+            stream.start(None if ckpt is None else ckpt["loop.table"])
+        except OSError as exc:
+            raise OutputError(f"cannot write the results to {out}: "
+                              f"{exc.strerror or exc}") from None
+    meta = {"scene_sha256": _digest(sc), "backend": used}
+    extra_state = lambda: {**meta, **(recorder.state() if recorder is not None else {})}
+    watch = None
+    if stream is not None or stop is not None:
+        watch = monitor_mod.Monitor(
+            stream, period_steps, monitor_mod.CHECKPOINT_SECONDS if checkpoint_every is None
+            else checkpoint_every, stop, extra_state)
+    kw = dict(progress=progress, recorder=recorder, monitor=watch, resume=ckpt)
+    try:
+        r = loop.run_wing(sc, **kw) if wing_model else loop.run(sc, **kw)
+    except OSError as exc:             # a flush or a checkpoint that could not be written
+        raise OutputError(f"cannot write the results to {out}: "
+                          f"{exc.strerror or exc}") from None
+    interrupted = bool(r.summary.pop("interrupted", False))
     if recorder is not None:
         recorder.finish()
-    if out is not None:
+    figures = []
+    if stream is not None:
         try:
-            from . import output
-
-            output.write_run(out, r.summary, columns, r.table, dict(sc.raw))
-            if not isinstance(sc, scene_mod.WingScene) and r.table.shape[0] > 1:
+            stream.flush(r.table, r.table.shape[0], r.summary, complete=not interrupted,
+                         interrupted=interrupted)
+            if not interrupted:
+                stream.drop_checkpoint()
+            if not wing_model and r.table.shape[0] > 1 and not interrupted:
                 from . import plots
 
                 plots.write_flight_figures(out, r)
             if recorder is not None and recorder.error is not None:
                 raise recorder.error
-            if recorder is not None and recorder.taken:
+            if recorder is not None and recorder.taken and not interrupted:
                 from . import pictures
 
                 pictures.after_run(out, sc.output)
+            folder.write_manifest(not interrupted, sc.name)
+            figures = [out / f for f in run_folder.read_manifest(out)["files"]
+                       if f.endswith((".png", ".mp4"))]
         except OSError as exc:
             raise OutputError(f"cannot write the results to {out}: "
                               f"{exc.strerror or exc}") from None
-    return Result(summary=r.summary, columns=columns, table=r.table, outdir=out,
-                  error=r.error, scene=sc)
+    return Result(summary=dict(r.summary, **extra, complete=not interrupted,
+                               interrupted=interrupted),
+                  columns=columns, table=r.table, outdir=out, error=r.error, scene=sc,
+                  units=units, interrupted=interrupted, figures=tuple(figures))

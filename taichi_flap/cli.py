@@ -1,9 +1,12 @@
-"""Command line: ``python -m taichi_flap run SCENE.yaml [-o OUTDIR] [--quiet] [--arch gpu]``,
-``converge SCENE.yaml --vary KEY=V1,V2,V3 [...]``, ``compare RUN... -o FIG.png``, ``field
-RUN_DIR [--time T] [...]`` (Fig. 6) and ``render RUN_DIR [-o VIDEO.mp4] [--png]``.
+"""Command line: ``python -m taichi_flap run SCENE.yaml [-o OUTDIR] [--overwrite | --resume
+OUTDIR] [--checkpoint-every S] [--quiet] [--arch gpu]``, ``converge SCENE.yaml --vary
+KEY=V1,V2,V3 [...]``, ``trim``, ``floquet``, ``compare RUN... -o FIG.png``, ``field RUN_DIR
+[--time T] [...]`` (Fig. 6) and ``render RUN_DIR [-o VIDEO.mp4] [--png]``.
 
-Exit status: 0 done; 2 bad input (one line naming the file, the key and what was expected);
-1 a numerical failure (one line naming the step; what was computed is still written).
+Exit status: 0 done; 2 bad input (one line naming the file, the key and what was expected)
+or an output folder that cannot be used; 1 a numerical failure (one line naming the step;
+what was computed is still written); 130 or 143 a run stopped by SIGINT or SIGTERM (one
+line; what was computed is written, with a checkpoint to resume from).
 """
 from __future__ import annotations
 
@@ -169,10 +172,18 @@ def main(argv=None) -> int:
                             "computed is written), 2 bad input.")
     p.add_argument("--version", action="version", version=f"taichi_flap {__version__}")
     sub = p.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="run a scene file")
+    r = sub.add_parser("run", help="run a scene file", description=RUN_HELP,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("scene", help="scene YAML file")
     r.add_argument("-o", "--out", help="output folder (default runs/<scene name>/)")
-    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--overwrite", action="store_true",
+                   help="replace the previous run in the output folder (its files alone)")
+    r.add_argument("--resume", metavar="OUTDIR",
+                   help="continue the stopped or killed run in OUTDIR from its checkpoint")
+    r.add_argument("--checkpoint-every", type=_nonnegative_float, metavar="SECONDS",
+                   default=None, help="seconds between checkpoints (default 60; 0: only "
+                   "when stopped)")
+    r.add_argument("--quiet", action="store_true", help="no progress bar, no summary line")
     r.add_argument("--arch", choices=("cpu", "gpu"), help="override the scene's backend")
     c = sub.add_parser("converge", help="a convergence study of a scene",
                        description=CONVERGE_HELP,
@@ -277,6 +288,60 @@ def main(argv=None) -> int:
     if args.cmd == "render":
         return _render(args)
 
+    return _run(args)
+
+
+RUN_HELP = """\
+Run a scene: a wing in a tunnel or the butterfly, tethered or free.
+
+The results reach OUTDIR as they are computed: timeseries.csv grows, summary.json says
+"complete": false until the end, and the whole state is checkpointed every
+--checkpoint-every seconds. Ctrl-C (or SIGTERM) stops at the end of the step: what was
+computed is written, with a checkpoint, and the same command with --resume OUTDIR
+continues it to the result an uninterrupted run gives. A run owns its folder
+(manifest.json lists its files): a folder that holds a previous run is refused unless
+--overwrite (which removes that run's files alone), and a folder of other files is
+refused. Exit status: 0 done; 1 a numerical failure (what was computed is written); 2 bad
+input or an output folder that cannot be used; 130 or 143 interrupted by SIGINT or SIGTERM.
+"""
+
+
+class _Stop:
+    """SIGINT and SIGTERM, the first of them, as a request to stop at the end of the step (a
+    second one interrupts at once)."""
+
+    def __init__(self):
+        self.signum = None
+
+    def __enter__(self):
+        import signal
+
+        self._old = {s: signal.signal(s, self._handle) for s in (signal.SIGINT, signal.SIGTERM)}
+        return self
+
+    def _handle(self, signum, frame):
+        import signal
+
+        if self.signum is not None:
+            raise KeyboardInterrupt
+        self.signum = signum
+        signal.signal(signum, self._second)
+
+    def _second(self, signum, frame):
+        raise KeyboardInterrupt
+
+    def __call__(self) -> bool:
+        return self.signum is not None
+
+    def __exit__(self, *exc):
+        import signal
+
+        for s, h in self._old.items():
+            signal.signal(s, h)
+        return False
+
+
+def _run(args) -> int:
     from . import scene as scene_mod
     from .errors import SceneError
 
@@ -287,15 +352,40 @@ def main(argv=None) -> int:
         return 2
     from . import api
 
-    outdir = Path(args.out) if args.out else Path("runs") / sc.name
-    bar = _Progress(args.quiet)
-    try:
-        run = api.run(sc, outdir=outdir, quiet=args.quiet, progress=bar, arch=args.arch)
-    except api.OutputError as exc:
-        bar.close()
-        print(f"error: {exc}", file=sys.stderr)
+    if args.resume and args.out and Path(args.out) != Path(args.resume):
+        print("error: -o and --resume name two folders: give the run's folder once",
+              file=sys.stderr)
         return 2
+    if args.resume and args.overwrite:
+        print("error: --resume continues a run and --overwrite replaces it: give one",
+              file=sys.stderr)
+        return 2
+    outdir = Path(args.resume or args.out or Path("runs") / sc.name)
+    bar = _Progress(args.quiet)
+    with _Stop() as stop:
+        try:
+            run = api.run(sc, outdir=outdir, quiet=args.quiet, progress=bar, arch=args.arch,
+                          stop=stop, overwrite=args.overwrite, resume=bool(args.resume),
+                          checkpoint_every=args.checkpoint_every)
+        except api.OutputError as exc:
+            bar.close()
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:          # a second signal: at once, in whatever it was doing
+            bar.close()
+            print(f"interrupted: {outdir} keeps what was flushed (see its summary.json)",
+                  file=sys.stderr)
+            return 130
     bar.close()
+    if run.interrupted:
+        import signal
+
+        rows = run.table.shape[0]
+        where = f"after {rows} recorded steps (t = {run.table[-1, 1]:.6g} s)" if rows else \
+            "before the first recorded step"
+        print(f"interrupted {where}: wrote {outdir}/; continue with: python -m taichi_flap "
+              f"run {args.scene} --resume {outdir}", file=sys.stderr)
+        return 143 if stop.signum == signal.SIGTERM else 130
     if run.error:
         print(f"error: {sc.file}: numerical failure at {run.error}; "
               f"{run.table.shape[0]} steps written to {outdir}", file=sys.stderr)
@@ -349,6 +439,16 @@ def _finite_float(text: str) -> float:
     return v
 
 
+def _nonnegative_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = -1.0
+    if not (math.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text[:40]!r}")
+    return v
+
+
 def _positive_float(text: str) -> float:
     try:
         v = float(text)
@@ -371,14 +471,15 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def _run_options(run_dir):
-    """The output options of a run's scene.yaml (defaults when it cannot be read)."""
+    """The output options of the scene a run ran (defaults when it cannot be read)."""
     from . import scene as scene_mod
     from .errors import SceneError
     from .output_options import OutputOptions
+    from .run_folder import scene_file
 
+    path = scene_file(run_dir)
     try:
-        return scene_mod.parse(scene_mod.read_yaml(Path(run_dir) / "scene.yaml"),
-                               str(Path(run_dir) / "scene.yaml")).output or OutputOptions()
+        return scene_mod.parse(scene_mod.read_yaml(path), str(path)).output or OutputOptions()
     except (SceneError, OSError):
         return OutputOptions()
 
@@ -400,7 +501,7 @@ def _check_run(run_dir) -> str | None:
 def _field(args) -> int:
     import dataclasses
 
-    from . import pictures
+    from . import pictures, run_folder
     from .output_options import FieldSpec
 
     problem = _check_run(args.run_dir)
@@ -419,6 +520,7 @@ def _field(args) -> int:
     folder = Path(args.out).parent if args.out else None
     try:
         done = pictures.field_picture(args.run_dir, args.time, spec, args.out, folder)
+        run_folder.adopt(args.run_dir, [done["png"], done["npz"], done["csv"]])
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -431,7 +533,7 @@ def _field(args) -> int:
 
 
 def _render(args) -> int:
-    from . import pictures, render
+    from . import pictures, render, run_folder
 
     problem = _check_run(args.run_dir)
     if problem:
@@ -444,9 +546,12 @@ def _render(args) -> int:
     frames = pictures.video_frames(args.run_dir, opts.every if opts else None)
     bar = _Progress(args.quiet)
     t0 = time.perf_counter()
+    frames_dir = out.parent / "frames" if args.png else None
     try:
-        n = render.video(frames, out, fps, size, out.parent / "frames" if args.png else None,
+        n = render.video(frames, out, fps, size, frames_dir,
                          "matplotlib" if args.matplotlib else "ggui", progress=bar)
+        run_folder.adopt(args.run_dir, [out] + (sorted(frames_dir.glob("[0-9]*.png"))
+                                                if frames_dir is not None else []))
     except render.Unavailable as exc:
         bar.close()
         print(f"error: {exc}; install Debian's mesa-vulkan-drivers and libvulkan1 (README), or "

@@ -85,6 +85,13 @@ COLUMNS_TETHERED = ("L", "D", "M", "L_aero", "D_aero", "M_aero")
 # the thorax on its path: zero once it is released (run(..., hold=True) keeps it held)
 COLUMNS_FREE = ("F_hold_x", "F_hold_z", "M_hold")
 COLUMNS_TORSION = ("tau_ff", "tau_spring", "tau_damper", "P_ff", "P_spring", "P_damper")
+UNITS = {"step": "-", "t": "s", "x": "m", "z": "m", "th_t": "rad", "xd": "m/s", "zd": "m/s",
+         "th_t_d": "rad/s", "th_a": "rad", "beta": "rad", "eta": "rad", "th": "rad",
+         "th_des": "rad", "tau_th": "N m", "P_joints": "W", "P_air": "W", "E": "J",
+         "L": "N", "D": "N", "M": "N m", "L_aero": "N", "D_aero": "N", "M_aero": "N m",
+         "F_hold_x": "N", "F_hold_z": "N", "M_hold": "N m", "tau_ff": "N m",
+         "tau_spring": "N m", "tau_damper": "N m", "P_ff": "W", "P_spring": "W",
+         "P_damper": "W"}
 
 
 @dataclass
@@ -276,7 +283,8 @@ def sensor(last) -> tuple[np.ndarray, np.ndarray]:
 
 
 def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
-        recorder=None, hold: bool = False) -> FlightRun:
+        recorder=None, hold: bool = False, monitor=None,
+        resume: dict | None = None) -> FlightRun:
     """Warm-up periods (thorax held: moving with its starting velocity from its starting
     state, or on the scene's warm-up path; joints on their trajectories, so that the wake
     forms), then the recorded periods: the
@@ -292,13 +300,23 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     recorder: a snapshots.Recorder that takes the snapshots it wants of the recording.
     hold: a free flight's thorax stays on its warm-up path through the recording too (its
     F_hold columns then say what force would hold it there: the trim of the mean forces).
+    monitor: a monitor.Monitor called after every step but the last (it streams the rows
+    and checkpoints; when it says stop, the run ends there with ``interrupted`` in its
+    summary). resume: the loop's state of a checkpoint (a monitor's state()): the run
+    continues bitwise as the run that wrote it would have (the rigid feedforward is the
+    checkpoint's, not run again).
     """
     if coupling not in (None, "heun", "strong"):
         raise ValueError(f"coupling: expected 'heun' or 'strong', got {coupling!r}")
     tors = sc.torsion
     strong = (coupling or ("strong" if tors is not None else "heun")) == "strong"
     pre_run = 0.0
-    if tors is not None and tors.feedforward == "rigid" and not tors.ff_table:
+    if resume is not None and "loop.ff_table" in resume:
+        pre_run = float(resume["loop.pre_run_s"])
+        sc = dataclasses.replace(sc, torsion=dataclasses.replace(
+            tors, ff_table=tuple(resume["loop.ff_table"].tolist()), ff_source="computed"))
+        tors = sc.torsion
+    elif tors is not None and tors.feedforward == "rigid" and not tors.ff_table:
         # the rigid run integrated as the torsion run will be (a free thorax's path depends
         # on the integrator at O(dt^2)), so that undisturbed the two fly the same
         ff, rigid = rigid_feedforward(sc, strong)
@@ -333,7 +351,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         # the geometry (a jump would go through Coupled.rebase)
         q[mb.TH] = tors.held_offset
     error = None
-    done = 0
+    done = first = 0
     total = n_warm + n_rec
     a_next = None                  # a strong step's last evaluation: the next step's first
     # the least squares of the coupling weigh a thorax speed like the rate of turn that
@@ -341,7 +359,35 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     scale = np.ones(mb.NQ)
     scale[:2] = 1.0 / sc.planform.mean_chord
     iterations = []
-    for n in range(total):
+    wall_before = 0.0
+    if resume is not None:
+        first, done = int(resume["loop.next_step"]), int(resume["loop.rows"])
+        table[:done] = resume["loop.table"]
+        q, qd = resume["loop.q"].copy(), resume["loop.qd"].copy()
+        iterations = resume["loop.iterations"].astype(int).tolist()
+        wall_before = float(resume["loop.wall_s"])
+        cp.steps = int(resume["loop.committed"])
+        if cp.vl is not None:
+            cp.vl.restore({k[3:]: v for k, v in resume.items() if k.startswith("vl.")})
+    wall = lambda: wall_before + time.perf_counter() - t_wall
+    partial = lambda: summarise(sc, table[:done], cols, wall(), None)
+    ff_state = {} if not pre_run else {"loop.ff_table": np.array(tors.ff_table),
+                                       "loop.pre_run_s": pre_run}
+
+    def state():
+        # a strong step's last evaluation (a_next) is not kept: the resumed step makes it
+        # again, at the same state against the same lattice (a held thorax's state is
+        # overwritten after it; resume is for the scenes' runs, not hold=True)
+        out = {"loop.next_step": n + 1, "loop.rows": done, "loop.table": table[:done].copy(),
+               "loop.q": q.copy(), "loop.qd": qd.copy(),
+               "loop.iterations": np.array(iterations, int), "loop.wall_s": wall(),
+               "loop.committed": cp.steps, **ff_state}
+        if cp.vl is not None:
+            out.update({"vl." + k: v for k, v in cp.vl.state().items()})
+        return out
+
+    interrupted = False
+    for n in range(first, total):
         t = (n - n_warm) * dt                  # the recording starts at t = 0
         recording = n >= n_warm
         free = free_rec if recording else np.zeros(mb.NQ, bool)
@@ -404,10 +450,14 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         q, qd = q_new, qd_new
         if progress is not None:
             progress(n + 1, total)
+        if monitor is not None and n + 1 < total and monitor(done, table, partial, state):
+            interrupted = True
+            break
     table = table[:done]
     out = FlightRun(sc, cols, table, error=error,
-                    last=dict(record) if done and error is None else None)
-    out.summary = summarise(sc, table, cols, time.perf_counter() - t_wall, error)
+                    last=dict(record) if done and error is None and not interrupted else None)
+    out.summary = summarise(sc, table, cols, wall(), error)
+    out.summary["interrupted"] = interrupted
     if pre_run:
         out.summary["torsion"]["feedforward_run_s"] = pre_run
     if iterations:

@@ -1,5 +1,6 @@
 """Writers for a run's output folder; every file is written atomically (a temporary file in
-the same folder, then a rename), so an interrupted run never leaves a torn file."""
+the same folder, ``.NAME.XXXX.tmp``, then a rename), so an interrupted run never leaves a
+torn file; ``read_run`` reads a run folder back (run_folder.py owns the folder itself)."""
 from __future__ import annotations
 
 import io
@@ -9,7 +10,8 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-import yaml
+
+TMP_SUFFIX = ".tmp"           # of atomic_write's temporary files: run_folder removes strays
 
 
 def atomic_write(path, data: str | bytes) -> None:
@@ -17,7 +19,7 @@ def atomic_write(path, data: str | bytes) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TMP_SUFFIX, dir=path.parent)
     os.chmod(tmp, 0o666 & ~_umask())          # as an ordinary open() would create it
     try:
         with os.fdopen(fd, mode) as fh:
@@ -55,23 +57,17 @@ def _json_safe(v):
     return v
 
 
-def write_run(outdir, summary: dict, columns, table: np.ndarray, scene_raw: dict) -> None:
-    """timeseries.csv (one row per step), scene.yaml and, last, summary.json in ``outdir``,
-    each file atomically."""
-    outdir = Path(outdir)
-    buf = io.StringIO()
-    buf.write(",".join(columns) + "\n")
-    np.savetxt(buf, table, delimiter=",", fmt="%.10g")
-    atomic_write(outdir / "timeseries.csv", buf.getvalue())
-    atomic_write(outdir / "scene.yaml", yaml.safe_dump(scene_raw, sort_keys=False))
-    text = json.dumps(_json_safe(summary), indent=2, allow_nan=False) + "\n"
-    atomic_write(outdir / "summary.json", text)
+def json_text(obj) -> str:
+    """obj as indented JSON text (non-finite numbers as null), newline-terminated."""
+    return json.dumps(_json_safe(obj), indent=2, allow_nan=False) + "\n"
 
 
 def read_run(outdir) -> tuple[dict, tuple, np.ndarray]:
-    """(summary, columns, table) of an output folder written by write_run (its scene.yaml is
-    left to the caller's safe loader); OSError or ValueError when a file is missing or not
-    what write_run writes. A run with no rows gives a (0, len(columns)) table."""
+    """(summary, columns, table) of a run's output folder (its scene files are left to the
+    caller's safe loader); OSError or ValueError when a file is missing or not what a run
+    writes. A run with no rows gives a (0, len(columns)) table. An unfinished run's table
+    (summary "complete": false) holds the rows its summary counts: a torn last line, or
+    rows flushed after the summary, are dropped."""
     outdir = Path(outdir)
     summary = json.loads((outdir / "summary.json").read_text(encoding="utf-8"))
     if not isinstance(summary, dict):
@@ -79,8 +75,13 @@ def read_run(outdir) -> tuple[dict, tuple, np.ndarray]:
     with open(outdir / "timeseries.csv", encoding="utf-8") as fh:
         columns = tuple(fh.readline().strip().split(","))
         rows = fh.read()
+    if rows and not rows.endswith("\n"):
+        rows = rows[:rows.rfind("\n") + 1]            # a line torn by a kill
     table = (np.loadtxt(io.StringIO(rows), delimiter=",", ndmin=2) if rows.strip()
              else np.zeros((0, len(columns))))
     if table.shape[1] != len(columns):
         raise ValueError("timeseries.csv has rows of another width than its header")
+    steps = summary.get("steps")
+    if isinstance(steps, int) and 0 <= steps < table.shape[0]:
+        table = table[:steps]
     return summary, columns, table

@@ -81,13 +81,3 @@ def after_run(outdir, opts: OutputOptions) -> list[str]:
         print(f"taichi_flap: {note}", file=sys.stderr)
     return notes
 
-
-def clear(outdir) -> None:
-    """Remove an earlier run's fields, video and frames from a folder about to receive a
-    run's snapshots (its snapshots.Recorder removes the old snapshots)."""
-    outdir = Path(outdir)
-    old = [outdir / VIDEO, *(outdir / FIELDS).glob("field_*.*"),
-           *(outdir / "frames").glob("[0-9][0-9][0-9][0-9].png")]
-    for p in old:
-        if p.is_file():
-            p.unlink()

@@ -834,13 +834,16 @@ def _rigid_feedforward(r: _Reader, folder: str, same: dict, m: int) -> tuple:
     try:
         summary, cols, table = output.read_run(folder)
     except (OSError, ValueError) as exc:
-        r.fail(key, f"expected a run's output folder with summary.json, scene.yaml and "
-                    f"timeseries.csv; {_short(folder)}: {str(exc)[:120]}")
+        r.fail(key, f"expected a run's output folder with summary.json, scene.resolved.yaml "
+                    f"and timeseries.csv; {_short(folder)}: {str(exc)[:120]}")
+    from .run_folder import scene_file
+
+    path = scene_file(folder)
     try:
-        raw = read_yaml(Path(folder) / "scene.yaml")
-        other = parse(raw, f"{folder}/scene.yaml")
+        raw = read_yaml(path)
+        other = parse(raw, str(path))
     except (SceneError, OSError) as exc:
-        r.fail(key, f"its scene.yaml is not a valid scene: {str(exc)[:160]}")
+        r.fail(key, f"its {path.name} is not a valid scene: {str(exc)[:160]}")
     if (summary.get("model") != "butterfly" or "torsion" in summary or "torsion" in raw
             or not hasattr(other, "mode")):
         r.fail(key, f"expected a rigid (no torsion) butterfly run, {_short(folder)} is not")

@@ -20,6 +20,9 @@ from .errors import NumericalError
 from .scene import WingScene
 
 COLUMNS = ("step", "t", "CL", "CD", "CY", "Cm", "Fx", "Fy", "Fz", "Mx", "My", "Mz", "motion")
+# the columns' units ("-": a count or a coefficient); the motion's coordinate: units()
+UNITS = {"step": "-", "t": "s", "CL": "-", "CD": "-", "CY": "-", "Cm": "-", "Fx": "N",
+         "Fy": "N", "Fz": "N", "Mx": "N m", "My": "N m", "Mz": "N m", "motion": "m or rad"}
 STEADY_TOL = 1e-4      # relative change of CL per chord travelled (of max(|CL|, 1e-3))
 
 
@@ -47,16 +50,27 @@ def build(scene: WingScene) -> tuple[aero.VortexLattice, np.ndarray]:
     return aero.VortexLattice(cfg), X_W
 
 
+def units(scene: WingScene) -> dict:
+    """Column -> unit of a wing run's time series: the motion's coordinate is h (m) for a
+    heaving wing, alpha or beta (rad) otherwise."""
+    return dict(UNITS, motion="m" if scene.motion.kind == "heave" else "rad")
+
+
 def reference(scene: WingScene) -> tuple[float, float, float]:
     """(q, S, c): dynamic pressure Pa, whole-wing area m^2, mean chord m."""
     pf = scene.planform
     return 0.5 * scene.density * scene.speed ** 2, 2.0 * pf.half_area, pf.mean_chord
 
 
-def run_wing(scene: WingScene, progress=None, recorder=None) -> WingRun:
+def run_wing(scene: WingScene, progress=None, recorder=None, monitor=None,
+             resume: dict | None = None) -> WingRun:
     """Run a wing scene. progress(step, steps) is called after every step. A NumericalError
     ends the run early; what was computed is kept and the error is recorded. recorder: a
-    snapshots.Recorder that takes the snapshots it wants."""
+    snapshots.Recorder that takes the snapshots it wants. monitor: a monitor.Monitor called
+    after every step but the last (it streams the rows and checkpoints; when it says stop,
+    the run ends there with ``interrupted`` in its summary). resume: the loop's state of a
+    checkpoint (a monitor's state()), from which the run continues bitwise as the run that
+    wrote it would have."""
     t_wall = time.perf_counter()
     vl, X_W = build(scene)
     # the wing frame is the planform frame here (kinematics.py), so the kernel's flat normal is
@@ -68,10 +82,20 @@ def run_wing(scene: WingScene, progress=None, recorder=None) -> WingRun:
     n_steps = scene.steps
     table = np.zeros((n_steps, len(COLUMNS)))
     per_chord = max(1, int(round(c / (scene.speed * scene.dt))))
-    converged = False
+    converged = interrupted = False
     error = None
-    done = 0
-    for n in range(n_steps):
+    done = first = 0
+    wall_before = 0.0
+    if resume is not None:
+        first = done = int(resume["loop.rows"])
+        table[:done] = resume["loop.table"]
+        wall_before = float(resume["loop.wall_s"])
+        vl.restore({k[3:]: v for k, v in resume.items() if k.startswith("vl.")})
+    wall = lambda: wall_before + time.perf_counter() - t_wall
+    partial = lambda: summarise(scene, vl, table[:done], wall(), None, False)
+    state = lambda: {"loop.rows": done, "loop.table": table[:done].copy(),
+                     "loop.wall_s": wall(), **{"vl." + k: v for k, v in vl.state().items()}}
+    for n in range(first, n_steps):
         t = n * scene.dt
         X, Xd = m.place(X_W, t)
         try:
@@ -96,9 +120,13 @@ def run_wing(scene: WingScene, progress=None, recorder=None) -> WingRun:
             if abs(cl_now - cl_then) < STEADY_TOL * max(abs(cl_now), 1e-3):
                 converged = True
                 break
+        if monitor is not None and done < n_steps and monitor(done, table, partial, state):
+            interrupted = True
+            break
     table = table[:done]
     run = WingRun(scene, table, error=error)
-    run.summary = summarise(scene, vl, table, time.perf_counter() - t_wall, error, converged)
+    run.summary = summarise(scene, vl, table, wall(), error, converged)
+    run.summary["interrupted"] = interrupted
     return run
 
 

@@ -74,19 +74,20 @@ class Recorder:
     ``vtk``, with the ``snapshots.pvd`` collection that ``finish`` writes).
 
     The time loop commits every step through ``commit``, which takes the snapshot of a
-    wanted step around the lattice's ``advance``."""
+    wanted step around the lattice's ``advance``. taken: the times of the snapshots a
+    resumed run took before its checkpoint (``state()``'s)."""
 
-    def __init__(self, outdir, steps: dict[int, float], dt: float, meta: dict, vtk: bool):
+    def __init__(self, outdir, steps: dict[int, float], dt: float, meta: dict, vtk: bool,
+                 taken=()):
         self.folder = Path(outdir) / FOLDER
         self.steps, self.dt, self.meta, self.vtk = dict(steps), dt, dict(meta), vtk
-        self.taken: list[tuple[float, str]] = []
-        self._pending = None
+        self.taken: list[tuple[float, str]] = [(float(t), f"{k:04d}")
+                                               for k, t in enumerate(taken)]
         self.error: OSError | None = None
-        # a run into an old folder must not list the old run's snapshots as its own
-        for old in list(self.folder.glob("[0-9][0-9][0-9][0-9].*")) + [
-                self.folder.parent / "snapshots.pvd"]:
-            if old.suffix in (".npz", ".vtp", ".pvd") and old.is_file():
-                old.unlink()
+
+    def state(self) -> dict:
+        """The checkpoint entries that ``Recorder(..., taken=...)`` takes back."""
+        return {"recorder.taken": np.array([t for t, _ in self.taken], float)}
 
     def wants(self, step: int) -> bool:
         return step in self.steps

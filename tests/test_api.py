@@ -36,14 +36,20 @@ def test_run_returns_the_result_and_writes_what_the_command_line_writes(tmp_path
     import taichi_flap
 
     path = tmp_path / "s.yaml"
-    path.write_text(yaml.safe_dump(SCENE))
+    text = "# the user's comment stays\n" + yaml.safe_dump(SCENE)
+    path.write_text(text)
     res = taichi_flap.run(path, {"time": {"duration": 1.0}}, outdir=tmp_path / "a")
     assert isinstance(res, api.Result) and res.error is None
     assert res.summary["steps"] == res.table.shape[0] == 6
     assert res.columns[:3] == ("step", "t", "CL") and res.outdir == tmp_path / "a"
-    assert cli.main(["run", str(tmp_path / "a" / "scene.yaml"), "-o", str(tmp_path / "b"),
-                     "--quiet"]) == 0
-    for name in ("timeseries.csv", "scene.yaml"):
+    assert res.units["t"] == "s" and res.units["Fz"] == "N" and res.units["motion"] == "m"
+    assert res.summary["complete"] and not res.interrupted and res.figures == ()
+    # scene.yaml is the file as written, scene.resolved.yaml what ran: running that again
+    # gives the same run
+    assert (tmp_path / "a" / "scene.yaml").read_text() == text
+    assert cli.main(["run", str(tmp_path / "a" / "scene.resolved.yaml"), "-o",
+                     str(tmp_path / "b"), "--quiet"]) == 0
+    for name in ("timeseries.csv", "scene.resolved.yaml"):
         assert (tmp_path / "a" / name).read_text() == (tmp_path / "b" / name).read_text()
     a, b = (json.loads((tmp_path / d / "summary.json").read_text()) for d in "ab")
     a.pop("wall_time_s"), b.pop("wall_time_s")
@@ -86,3 +92,21 @@ def test_the_summary_records_the_backend_used_not_only_the_one_asked_for():
     assert first.summary["backend"]["requested"] == "cpu"
     if used == "cpu":
         assert r.summary["backend"]["cpu_threads"] >= 1
+
+
+def test_the_readme_example_runs_as_written(tmp_path):
+    """The README's "From Python" block, run as it stands from a fresh folder (with the
+    repository's scenes beside it): it prints the final CL of an AR 4 wing at 5 deg, its unit
+    and the first columns, and writes the run."""
+    import re
+
+    text = (ROOT / "README.md").read_text()
+    block = re.search(r"## From Python\n\n```python\n(.*?)```", text, re.S).group(1)
+    (tmp_path / "scenes").symlink_to(ROOT / "scenes")
+    r = subprocess.run([sys.executable, "-c", block], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    cl, unit, *rest = r.stdout.split(" ", 2)
+    assert 0.2 < float(cl) < 0.4 and unit == "-" and "('step', 't', 'CL', 'CD')" in rest[0]
+    assert json.loads((tmp_path / "runs" / "steady_ar4" / "summary.json").read_text())[
+        "complete"] is True

@@ -40,7 +40,7 @@ def _fly(path: str, periods: int, folder: str, threads: int):
 
     set_threads(threads)
 
-    res = api.run(path, {"time": {"periods": periods}}, outdir=folder, quiet=True)
+    res = api.run(path, {"time": {"periods": periods}}, outdir=folder, quiet=True, overwrite=True)
     return res.columns, res.table, res.error, res.summary["wall_time_s"]
 
 

@@ -299,7 +299,7 @@ def fly(job, folder: str):
     runner.set_threads(threads)
     from .. import api
 
-    res = api.run(sc, outdir=folder, quiet=True)
+    res = api.run(sc, outdir=folder, quiet=True, overwrite=True)     # a search's own folder
     return res.columns, res.table, res.error
 
 

@@ -108,7 +108,7 @@ def run_level(scene, folder: str, overrides: dict, values: dict, threads: int | 
     from ..runtime import cpu_threads
 
     t0 = time.perf_counter()
-    res = api.run(scene, outdir=folder, quiet=True)
+    res = api.run(scene, outdir=folder, quiet=True, overwrite=True)   # the study's own folder
     wall = time.perf_counter() - t0
     meta = {"overrides": overrides, "values": values, "scene_sha256": scene_digest(scene.raw),
             "error": res.error, "wall_s": round(wall, 3), "pid": os.getpid(),

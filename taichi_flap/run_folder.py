@@ -1,0 +1,251 @@
+"""A run's output folder: who owns it, and the files that grow while the run computes.
+
+Owns:
+- the claim on a folder (``claim``): made and checked writable before anything is computed;
+  a folder that holds anything is refused unless it holds a previous run of taichi_flap
+  (its ``manifest.json``) and ``overwrite`` is given, in which case exactly the files that
+  run listed are removed first (anything else is left where it is and never listed);
+- ``manifest.json``: the files this run wrote (relative paths), rewritten as they appear;
+- the streamed results (``Stream``): ``timeseries.csv`` appended as rows are computed (one
+  write per flush, then flush and fsync), ``summary.json`` rewritten at each flush with
+  ``"complete": false`` (and ``"interrupted"``) until the end, ``scene.yaml`` (the user's
+  file as written, comments included) and ``scene.resolved.yaml`` (the mapping that ran,
+  overrides merged in: what readers of a run folder parse);
+- the checkpoint (``checkpoint.npz``): a flat dict of arrays written atomically, removed
+  when the run ends (complete or failed); ``resume`` reads it back.
+
+Knows nothing of the models or of Taichi: rows, summaries and states arrive as arrays and
+dicts. Every file is written atomically except the time series, which only grows: a kill
+can leave a torn last line there, which ``output.read_run`` drops, and ``summary.json``'s
+``steps`` says how many rows are whole.
+"""
+from __future__ import annotations
+
+import io
+import json
+import os
+import tempfile
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .output import TMP_SUFFIX, atomic_write, json_text, write_npz
+
+MANIFEST = "manifest.json"
+CHECKPOINT = "checkpoint.npz"
+TIMESERIES = "timeseries.csv"
+SUMMARY = "summary.json"
+SCENE_AS_WRITTEN = "scene.yaml"
+SCENE_RESOLVED = "scene.resolved.yaml"
+CHECKPOINT_FORMAT = 1
+ROW_FORMAT = "%.10g"
+
+
+class OutputError(OSError):
+    """The output folder cannot be created, claimed or written."""
+
+
+def scene_file(run_dir) -> Path:
+    """The scene a run folder ran: its scene.resolved.yaml (scene.yaml in folders written
+    before there was one)."""
+    resolved = Path(run_dir) / SCENE_RESOLVED
+    return resolved if resolved.is_file() else Path(run_dir) / SCENE_AS_WRITTEN
+
+
+def _files(folder: Path) -> list[str]:
+    """Every file under folder (relative, '/'-separated, sorted), temporary files aside."""
+    return sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*")
+                  if p.is_file() and not _is_temporary(p))
+
+
+def _is_temporary(p: Path) -> bool:
+    return p.name.startswith(".") and p.name.endswith(TMP_SUFFIX)
+
+
+def _remove_temporaries(folder: Path) -> None:
+    """The temporary files a killed run left (``output.atomic_write``'s, of our own names)."""
+    for p in folder.rglob(f".*{TMP_SUFFIX}"):
+        if p.is_file():
+            p.unlink()
+
+
+def read_manifest(folder) -> dict | None:
+    """The manifest of a run folder, or None when it has none (or not one of ours)."""
+    try:
+        m = json.loads((Path(folder) / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, ValueError, UnicodeDecodeError):
+        return None
+    if not (isinstance(m, dict) and m.get("program") == "taichi_flap"
+            and isinstance(m.get("files"), list)):
+        return None
+    return m
+
+
+def adopt(run_dir, paths) -> None:
+    """List files written into a run's folder after the run (the ``field`` and ``render``
+    commands') in its manifest, so that an --overwrite removes them with the run; paths
+    outside the folder, and folders without a manifest, are left alone."""
+    run_dir = Path(run_dir).resolve()
+    m = read_manifest(run_dir)
+    if m is None:
+        return
+    new = []
+    for p in paths:
+        try:
+            new.append(Path(p).resolve().relative_to(run_dir).as_posix())
+        except ValueError:
+            continue
+    files = sorted(set(m["files"]) | set(new))
+    if files != m["files"]:
+        atomic_write(run_dir / MANIFEST, json_text(dict(m, files=files)))
+
+
+def _fail(folder, what: str, exc: OSError):
+    raise OutputError(f"cannot {what} {folder}: {exc.strerror or exc}") from None
+
+
+class Folder:
+    """A claimed output folder: ``path``, the files of others in it (``foreign``, never
+    listed or removed) and the checkpoint it was claimed to resume (None)."""
+
+    def __init__(self, path: Path, foreign: set, checkpoint: dict | None):
+        self.path, self.foreign, self.checkpoint = path, foreign, checkpoint
+
+    def write_manifest(self, complete: bool, name: str) -> None:
+        files = [f for f in _files(self.path) if f not in self.foreign and f != MANIFEST]
+        from . import __version__
+
+        atomic_write(self.path / MANIFEST, json_text(
+            {"program": "taichi_flap", "version": __version__, "name": name,
+             "complete": complete, "files": files}))
+
+
+def claim(outdir, overwrite: bool = False, resume: bool = False) -> Folder:
+    """Make ``outdir`` this run's folder (module docstring); OutputError, before anything
+    is computed, when it cannot be made, is not writable, is occupied (without
+    ``overwrite``), or has nothing to resume (with ``resume``)."""
+    out = Path(outdir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        _fail(out, "create the output folder", exc)
+    if not out.is_dir():
+        raise OutputError(f"cannot create the output folder {out}: not a folder")
+    try:
+        # a writable folder, found now rather than after the run
+        fd, probe = tempfile.mkstemp(prefix=".probe.", suffix=TMP_SUFFIX, dir=out)
+        os.close(fd)
+        os.unlink(probe)
+        _remove_temporaries(out)
+    except OSError as exc:
+        _fail(out, "write to the output folder", exc)
+    present = _files(out)
+    manifest = read_manifest(out)
+    if resume:
+        if manifest is None or CHECKPOINT not in present:
+            raise OutputError(f"{out}: nothing to resume (no {CHECKPOINT}: the run there "
+                              "finished, failed, or never wrote one)")
+        return Folder(out, set(present) - set(manifest["files"]) - {MANIFEST},
+                      read_checkpoint(out / CHECKPOINT))
+    if not present:
+        return Folder(out, set(), None)
+    if manifest is None:
+        shown = ", ".join(present[:3]) + (" ..." if len(present) > 3 else "")
+        raise OutputError(f"{out} is not empty ({shown}) and holds no run of taichi_flap "
+                          f"(no {MANIFEST}): choose a new or empty folder")
+    if not overwrite:
+        how = " or --resume to continue it" if CHECKPOINT in present else ""
+        state = "a complete run" if manifest.get("complete") else "an unfinished run"
+        raise OutputError(f"{out} holds {state} of {str(manifest.get('name'))[:40]!r}: add "
+                          f"--overwrite to replace it{how}, or choose another folder")
+    listed = set(manifest["files"]) | {MANIFEST}
+    try:
+        for rel in sorted(listed & set(present)):
+            (out / rel).unlink()
+        for d in sorted((p for p in out.rglob("*") if p.is_dir()), reverse=True):
+            if not any(d.iterdir()):
+                d.rmdir()
+    except OSError as exc:
+        _fail(out, "remove the previous run's files from", exc)
+    return Folder(out, set(_files(out)), None)
+
+
+class Stream:
+    """The results of one run as they are computed (module docstring). ``columns``: the
+    time series' header; ``scene_text``: the user's scene file as written (None: the scene
+    came from a mapping, and scene.yaml is the resolved one); ``resolved``: the scene
+    mapping that ran; ``extra``: keys added to every summary (e.g. the backend)."""
+
+    def __init__(self, folder: Folder, name: str, columns, scene_text: str | None,
+                 resolved: dict, extra: dict):
+        self.folder, self.name, self.columns, self.extra = folder, name, tuple(columns), extra
+        self.rows = 0                  # rows in timeseries.csv
+        self.scene_text, self.resolved = scene_text, resolved
+
+    @property
+    def path(self) -> Path:
+        return self.folder.path
+
+    def start(self, table: np.ndarray | None = None) -> None:
+        """The scene files and the time series' header (with the rows of ``table``: a
+        resumed run's rows up to its checkpoint, rows the killed run flushed after it
+        dropped). Nothing else of a previous run is read."""
+        # the manifest first: a folder killed from here on is known as this run's
+        self.folder.write_manifest(False, self.name)
+        resolved_text = yaml.safe_dump(self.resolved, sort_keys=False)
+        atomic_write(self.path / SCENE_AS_WRITTEN, self.scene_text if self.scene_text
+                     is not None else resolved_text)
+        atomic_write(self.path / SCENE_RESOLVED,
+                     "# the scene as it ran: scene.yaml with any overrides merged in\n"
+                     + resolved_text)
+        rows = table if table is not None else np.zeros((0, len(self.columns)))
+        atomic_write(self.path / TIMESERIES, ",".join(self.columns) + "\n" + _rows(rows))
+        self.rows = rows.shape[0]
+        self.flush(rows, self.rows, {"name": self.name, "steps": self.rows})
+
+    def flush(self, table: np.ndarray, rows: int, summary: dict, complete: bool = False,
+              interrupted: bool = False) -> None:
+        """Append rows self.rows..rows of ``table`` to the time series, then rewrite
+        summary.json (``complete``, ``interrupted``) and the manifest."""
+        if rows > self.rows:
+            text = _rows(table[self.rows:rows])
+            with open(self.path / TIMESERIES, "a", encoding="utf-8") as fh:
+                fh.write(text)
+                fh.flush()
+                os.fsync(fh.fileno())
+            self.rows = rows
+        s = dict(summary, **self.extra, complete=complete, interrupted=interrupted)
+        atomic_write(self.path / SUMMARY, json_text(s))
+        self.folder.write_manifest(complete, self.name)
+
+    def checkpoint(self, state: dict) -> None:
+        """state (a flat dict of arrays and numbers) as checkpoint.npz, atomically."""
+        write_npz(self.path / CHECKPOINT, dict(state, format=CHECKPOINT_FORMAT))
+
+    def drop_checkpoint(self) -> None:
+        try:
+            (self.path / CHECKPOINT).unlink()
+        except FileNotFoundError:
+            pass
+
+
+def _rows(table) -> str:
+    buf = io.StringIO()
+    if len(table):
+        np.savetxt(buf, table, delimiter=",", fmt=ROW_FORMAT)
+    return buf.getvalue()
+
+
+def read_checkpoint(path) -> dict:
+    """A checkpoint.npz as a dict of arrays; OutputError when it is torn or foreign."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            state = {k: z[k] for k in z.files}
+    except (OSError, EOFError, ValueError, zipfile.BadZipFile) as exc:
+        raise OutputError(f"{path}: not a checkpoint ({str(exc)[:80]})") from None
+    if int(state.get("format", -1)) != CHECKPOINT_FORMAT:
+        raise OutputError(f"{path}: a checkpoint of another format (expected "
+                          f"{CHECKPOINT_FORMAT})")
+    return state
