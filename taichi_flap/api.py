@@ -135,9 +135,16 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
         raise ValueError("resume needs the outdir of the run to continue")
     folder = None
     ckpt = None
+    as_written = _as_written(sc)       # before the claim: --overwrite may remove that file
     if out is not None:
-        folder = run_folder.claim(out, overwrite=overwrite, resume=resume)
+        folder = run_folder.claim(out, sc.name, overwrite=overwrite, resume=resume)
         ckpt = folder.checkpoint
+        from . import __version__
+
+        if ckpt is not None and str(ckpt.get("version")) != __version__:
+            raise OutputError(f"{out}: its checkpoint was written by taichi_flap "
+                              f"{str(ckpt.get('version'))[:20]}, this is {__version__}: "
+                              "resume it with that version")
         if ckpt is not None and str(ckpt["scene_sha256"]) != _digest(sc):
             raise OutputError(f"{out}: its checkpoint is of another scene than "
                               f"{str(sc.file)[:80]} (resume with the scene and overrides it "
@@ -169,14 +176,15 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     recorder = _recorder(sc, out, () if ckpt is None else ckpt.get("recorder.taken", ()))
     stream = None
     if folder is not None:
-        stream = run_folder.Stream(folder, sc.name, columns, _as_written(sc), dict(sc.raw),
-                                   extra)
+        stream = run_folder.Stream(folder, sc.name, columns, as_written, dict(sc.raw), extra)
         try:
             stream.start(None if ckpt is None else ckpt["loop.table"])
         except OSError as exc:
             raise OutputError(f"cannot write the results to {out}: "
                               f"{exc.strerror or exc}") from None
-    meta = {"scene_sha256": _digest(sc), "backend": used}
+    from . import __version__
+
+    meta = {"scene_sha256": _digest(sc), "backend": used, "version": __version__}
     extra_state = lambda: {**meta, **(recorder.state() if recorder is not None else {})}
     watch = None
     if stream is not None or stop is not None:
@@ -189,6 +197,11 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     except OSError as exc:             # a flush or a checkpoint that could not be written
         raise OutputError(f"cannot write the results to {out}: "
                           f"{exc.strerror or exc}") from None
+    except (KeyError, ValueError) as exc:
+        if ckpt is None:
+            raise
+        raise OutputError(f"{out}: its checkpoint does not fit this scene's run "
+                          f"({str(exc)[:120]})") from None
     interrupted = bool(r.summary.pop("interrupted", False))
     if recorder is not None:
         recorder.finish()

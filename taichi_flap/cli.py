@@ -320,15 +320,15 @@ class _Stop:
         return self
 
     def _handle(self, signum, frame):
-        import signal
-
-        if self.signum is not None:
+        if self.signum is not None:          # the second
+            self.signum = signum
             raise KeyboardInterrupt
         self.signum = signum
-        signal.signal(signum, self._second)
 
-    def _second(self, signum, frame):
-        raise KeyboardInterrupt
+    @property
+    def status(self) -> int:
+        """The exit status of a run stopped by the signal: 128 + its number."""
+        return 128 + int(self.signum or 2)
 
     def __call__(self) -> bool:
         return self.signum is not None
@@ -375,17 +375,20 @@ def _run(args) -> int:
             bar.close()
             print(f"interrupted: {outdir} keeps what was flushed (see its summary.json)",
                   file=sys.stderr)
-            return 130
+            return stop.status
     bar.close()
     if run.interrupted:
-        import signal
+        from .run_folder import CHECKPOINT
 
         rows = run.table.shape[0]
         where = f"after {rows} recorded steps (t = {run.table[-1, 1]:.6g} s)" if rows else \
             "before the first recorded step"
-        print(f"interrupted {where}: wrote {outdir}/; continue with: python -m taichi_flap "
-              f"run {args.scene} --resume {outdir}", file=sys.stderr)
-        return 143 if stop.signum == signal.SIGTERM else 130
+        how = (f"continue with: python -m taichi_flap run {args.scene} --resume {outdir}"
+               if (outdir / CHECKPOINT).is_file() else
+               "in the rigid feedforward's run, which has no checkpoint: run again with "
+               "--overwrite")
+        print(f"interrupted {where}: wrote {outdir}/; {how}", file=sys.stderr)
+        return stop.status
     if run.error:
         print(f"error: {sc.file}: numerical failure at {run.error}; "
               f"{run.table.shape[0]} steps written to {outdir}", file=sys.stderr)
@@ -550,7 +553,7 @@ def _render(args) -> int:
     try:
         n = render.video(frames, out, fps, size, frames_dir,
                          "matplotlib" if args.matplotlib else "ggui", progress=bar)
-        run_folder.adopt(args.run_dir, [out] + (sorted(frames_dir.glob("[0-9]*.png"))
+        run_folder.adopt(args.run_dir, [out] + ([frames_dir / f"{k:04d}.png" for k in range(n)]
                                                 if frames_dir is not None else []))
     except render.Unavailable as exc:
         bar.close()

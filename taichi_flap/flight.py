@@ -319,11 +319,14 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     elif tors is not None and tors.feedforward == "rigid" and not tors.ff_table:
         # the rigid run integrated as the torsion run will be (a free thorax's path depends
         # on the integrator at O(dt^2)), so that undisturbed the two fly the same
-        ff, rigid = rigid_feedforward(sc, strong)
+        ff, rigid = rigid_feedforward(sc, strong, monitor and monitor.stop_only)
         if ff is None:
-            out = FlightRun(sc, columns(sc), np.zeros((0, len(columns(sc)))),
-                            error=f"the rigid run for the feedforward failed: {rigid.error}")
+            stopped = rigid.summary["interrupted"]       # stopped in it: nothing to resume
+            out = FlightRun(sc, columns(sc), np.zeros((0, len(columns(sc)))), error=None
+                            if stopped else f"the rigid run for the feedforward failed: "
+                            f"{rigid.error}")
             out.summary = summarise(sc, out.table, out.columns, 0.0, out.error)
+            out.summary["interrupted"] = stopped
             return out
         pre_run = rigid.summary["wall_time_s"]
         sc = dataclasses.replace(sc, torsion=dataclasses.replace(
@@ -369,19 +372,26 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         cp.steps = int(resume["loop.committed"])
         if cp.vl is not None:
             cp.vl.restore({k[3:]: v for k, v in resume.items() if k.startswith("vl.")})
+        if "loop.a_time" in resume:
+            # the strong step's last evaluation (the next step's first, its loads and record),
+            # made again at the same time and state against the same committed lattice
+            a_time = float(resume["loop.a_time"])
+            a_next = cp.accel(a_time, q, qd, free_rec, keep=True)
     wall = lambda: wall_before + time.perf_counter() - t_wall
     partial = lambda: summarise(sc, table[:done], cols, wall(), None)
     ff_state = {} if not pre_run else {"loop.ff_table": np.array(tors.ff_table),
                                        "loop.pre_run_s": pre_run}
 
     def state():
-        # a strong step's last evaluation (a_next) is not kept: the resumed step makes it
-        # again, at the same state against the same lattice (a held thorax's state is
-        # overwritten after it; resume is for the scenes' runs, not hold=True)
+        # a strong step's last evaluation is made again on resume, at its time (a held
+        # thorax's state is overwritten after it: resume is for the scenes' runs, not
+        # hold=True)
         out = {"loop.next_step": n + 1, "loop.rows": done, "loop.table": table[:done].copy(),
                "loop.q": q.copy(), "loop.qd": qd.copy(),
                "loop.iterations": np.array(iterations, int), "loop.wall_s": wall(),
                "loop.committed": cp.steps, **ff_state}
+        if a_next is not None:
+            out["loop.a_time"] = a_time
         if cp.vl is not None:
             out.update({"vl." + k: v for k, v in cp.vl.state().items()})
         return out
@@ -433,6 +443,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
                                                                      free, scale)
                 except RuntimeError as exc:
                     raise NumericalError(cp.steps, t, str(exc)) from None
+                a_time = t + dt                # not always (n + 1 - n_warm) dt to the bit
                 iterations.append(k)
             else:
                 q_new, qd_new, _ = integrate.heun(_Stages(cp, free), t, q, qd, dt,
@@ -466,14 +477,14 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     return out
 
 
-def rigid_feedforward(sc: ButterflyScene, strong: bool):
+def rigid_feedforward(sc: ButterflyScene, strong: bool, monitor=None):
     """A torsion scene's rigid feedforward: (the rigid wing's feathering torque tau_th at the
-    m steps of its first recorded period, N m, or None when that run failed; the rigid run).
-    The rigid run has the same warm-up and is integrated as the torsion run will be
-    (strong: the strongly coupled step), since a free thorax's path depends on the
-    integrator at O(dt^2)."""
+    m steps of its first recorded period, N m, or None when that run failed or was stopped
+    by ``monitor``; the rigid run). The rigid run has the same warm-up and is integrated as
+    the torsion run will be (strong: the strongly coupled step), since a free thorax's path
+    depends on the integrator at O(dt^2)."""
     rigid = run(dataclasses.replace(sc, torsion=None, periods=1),
-                coupling="strong" if strong else "heun")
+                coupling="strong" if strong else "heun", monitor=monitor)
     m = sc.steps_per_period
     if rigid.error is not None or rigid.table.shape[0] < m:
         return None, rigid

@@ -54,3 +54,9 @@ class Monitor:
             self.stream.flush(table, rows, summary(), interrupted=self.stopped)
             self.last_flush, self.flushed_rows = now, rows
         return self.stopped
+
+    def stop_only(self, rows, table, summary, state) -> bool:
+        """A monitor for a run inside the run (a torsion wing's rigid feedforward): it only
+        watches ``stop``."""
+        self.stopped = self.stop is not None and bool(self.stop())
+        return self.stopped

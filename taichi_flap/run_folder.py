@@ -3,9 +3,10 @@
 Owns:
 - the claim on a folder (``claim``): made and checked writable before anything is computed;
   a folder that holds anything is refused unless it holds a previous run of taichi_flap
-  (its ``manifest.json``) and ``overwrite`` is given, in which case exactly the files that
-  run listed are removed first (anything else is left where it is and never listed);
-- ``manifest.json``: the files this run wrote (relative paths), rewritten as they appear;
+  and ``overwrite`` is given, in which case that run's files are removed first (anything
+  else is left where it is and never listed);
+- ``manifest.json``: the files this run wrote (relative paths, of the names in RUN_FILES),
+  written at the claim and at every flush;
 - the streamed results (``Stream``): ``timeseries.csv`` appended as rows are computed (one
   write per flush, then flush and fsync), ``summary.json`` rewritten at each flush with
   ``"complete": false`` (and ``"interrupted"``) until the end, ``scene.yaml`` (the user's
@@ -21,9 +22,11 @@ can leave a torn last line there, which ``output.read_run`` drops, and ``summary
 """
 from __future__ import annotations
 
+import fnmatch
 import io
 import json
 import os
+import re
 import tempfile
 import zipfile
 from pathlib import Path
@@ -54,21 +57,33 @@ def scene_file(run_dir) -> Path:
     return resolved if resolved.is_file() else Path(run_dir) / SCENE_AS_WRITTEN
 
 
+# the names a run (and its field and render commands) writes, relative to its folder: only
+# these are ever listed in a manifest or removed by an --overwrite
+RUN_FILES = (MANIFEST, CHECKPOINT, TIMESERIES, SUMMARY, SCENE_AS_WRITTEN, SCENE_RESOLVED,
+             "tethered.png", "free_flight.png", "snapshots.pvd", "wake.mp4",
+             "snapshots/[0-9][0-9][0-9][0-9].npz", "snapshots/[0-9][0-9][0-9][0-9].vtp",
+             "fields/field_*.png", "fields/field_*.npz", "fields/field_*.csv",
+             "frames/[0-9][0-9][0-9][0-9].png")
+_TEMPORARY = re.compile(r"\..+\.[A-Za-z0-9_]{8}" + re.escape(TMP_SUFFIX))   # mkstemp's
+
+
+def _ours(rel: str) -> bool:
+    return any(fnmatch.fnmatchcase(rel, pattern) for pattern in RUN_FILES)
+
+
 def _files(folder: Path) -> list[str]:
-    """Every file under folder (relative, '/'-separated, sorted), temporary files aside."""
+    """Every file under folder (relative, '/'-separated, sorted), our temporary files aside."""
     return sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*")
-                  if p.is_file() and not _is_temporary(p))
-
-
-def _is_temporary(p: Path) -> bool:
-    return p.name.startswith(".") and p.name.endswith(TMP_SUFFIX)
+                  if p.is_file() and not _TEMPORARY.fullmatch(p.name))
 
 
 def _remove_temporaries(folder: Path) -> None:
-    """The temporary files a killed run left (``output.atomic_write``'s, of our own names)."""
-    for p in folder.rglob(f".*{TMP_SUFFIX}"):
-        if p.is_file():
-            p.unlink()
+    """The temporary files a killed run left (``output.atomic_write``'s, beside the names a
+    run writes) in a folder that is a run's."""
+    for sub in (folder, folder / "snapshots", folder / "fields", folder / "frames"):
+        for p in sub.glob(f".*{TMP_SUFFIX}") if sub.is_dir() else ():
+            if p.is_file() and _TEMPORARY.fullmatch(p.name):
+                p.unlink()
 
 
 def read_manifest(folder) -> dict | None:
@@ -97,7 +112,7 @@ def adopt(run_dir, paths) -> None:
             new.append(Path(p).resolve().relative_to(run_dir).as_posix())
         except ValueError:
             continue
-    files = sorted(set(m["files"]) | set(new))
+    files = sorted(set(m["files"]) | {f for f in new if _ours(f)})
     if files != m["files"]:
         atomic_write(run_dir / MANIFEST, json_text(dict(m, files=files)))
 
@@ -114,7 +129,10 @@ class Folder:
         self.path, self.foreign, self.checkpoint = path, foreign, checkpoint
 
     def write_manifest(self, complete: bool, name: str) -> None:
-        files = [f for f in _files(self.path) if f not in self.foreign and f != MANIFEST]
+        """The manifest: the run's files (the names a run writes, RUN_FILES) now in the
+        folder, the files of others aside."""
+        files = [f for f in _files(self.path)
+                 if _ours(f) and f not in self.foreign and f != MANIFEST]
         from . import __version__
 
         atomic_write(self.path / MANIFEST, json_text(
@@ -122,11 +140,19 @@ class Folder:
              "complete": complete, "files": files}))
 
 
-def claim(outdir, overwrite: bool = False, resume: bool = False) -> Folder:
-    """Make ``outdir`` this run's folder (module docstring); OutputError, before anything
-    is computed, when it cannot be made, is not writable, is occupied (without
-    ``overwrite``), or has nothing to resume (with ``resume``)."""
+def claim(outdir, name: str, overwrite: bool = False, resume: bool = False) -> Folder:
+    """Make ``outdir`` the folder of the run of scene ``name`` (module docstring), its
+    manifest written at once; OutputError, before anything is computed, when it cannot be
+    made, is not writable, is occupied (without ``overwrite``), or has nothing to resume
+    (with ``resume``).
+
+    Occupied: it holds any file. With ``overwrite`` a folder that holds a run (its
+    manifest, or, from before there were manifests, its summary.json and timeseries.csv)
+    loses that run's files: those its manifest lists and those of the names a run writes;
+    the others stay. A folder of other files is never taken."""
     out = Path(outdir)
+    if resume and not out.is_dir():
+        raise OutputError(f"{out}: no such run folder to resume")
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -138,38 +164,46 @@ def claim(outdir, overwrite: bool = False, resume: bool = False) -> Folder:
         fd, probe = tempfile.mkstemp(prefix=".probe.", suffix=TMP_SUFFIX, dir=out)
         os.close(fd)
         os.unlink(probe)
-        _remove_temporaries(out)
     except OSError as exc:
         _fail(out, "write to the output folder", exc)
     present = _files(out)
     manifest = read_manifest(out)
+    listed = set(manifest["files"]) if manifest is not None else set()
     if resume:
         if manifest is None or CHECKPOINT not in present:
             raise OutputError(f"{out}: nothing to resume (no {CHECKPOINT}: the run there "
                               "finished, failed, or never wrote one)")
-        return Folder(out, set(present) - set(manifest["files"]) - {MANIFEST},
+        _remove_temporaries(out)
+        return Folder(out, {f for f in present if f not in listed and not _ours(f)},
                       read_checkpoint(out / CHECKPOINT))
-    if not present:
-        return Folder(out, set(), None)
-    if manifest is None:
-        shown = ", ".join(present[:3]) + (" ..." if len(present) > 3 else "")
-        raise OutputError(f"{out} is not empty ({shown}) and holds no run of taichi_flap "
-                          f"(no {MANIFEST}): choose a new or empty folder")
-    if not overwrite:
-        how = " or --resume to continue it" if CHECKPOINT in present else ""
-        state = "a complete run" if manifest.get("complete") else "an unfinished run"
-        raise OutputError(f"{out} holds {state} of {str(manifest.get('name'))[:40]!r}: add "
-                          f"--overwrite to replace it{how}, or choose another folder")
-    listed = set(manifest["files"]) | {MANIFEST}
+    if present:
+        old_run = manifest is not None or {SUMMARY, TIMESERIES} <= set(present)
+        if not old_run:
+            shown = ", ".join(present[:3]) + (" ..." if len(present) > 3 else "")
+            raise OutputError(f"{out} is not empty ({shown}) and holds no run of taichi_flap "
+                              f"(no {MANIFEST}): choose a new or empty folder")
+        if not overwrite:
+            how = " or --resume to continue it" if CHECKPOINT in present else ""
+            state = ("a complete run" if manifest is not None and manifest.get("complete")
+                     else "an unfinished run" if manifest is not None else "a run")
+            raise OutputError(f"{out} holds {state}: add --overwrite to replace it{how}, or "
+                              "choose another folder")
+        gone = sorted(f for f in present if (f in listed or _ours(f)) and f != MANIFEST)
+        try:
+            for rel in gone + ([MANIFEST] if MANIFEST in present else []):   # manifest last
+                (out / rel).unlink()
+            for d in sorted({(out / rel).parent for rel in gone}, reverse=True):
+                if d != out and d.is_dir() and not any(d.iterdir()):
+                    d.rmdir()
+        except OSError as exc:
+            _fail(out, "remove the previous run's files from", exc)
+    _remove_temporaries(out)
+    folder = Folder(out, set(_files(out)), None)
     try:
-        for rel in sorted(listed & set(present)):
-            (out / rel).unlink()
-        for d in sorted((p for p in out.rglob("*") if p.is_dir()), reverse=True):
-            if not any(d.iterdir()):
-                d.rmdir()
+        folder.write_manifest(False, name)     # from here on the folder is known as this run's
     except OSError as exc:
-        _fail(out, "remove the previous run's files from", exc)
-    return Folder(out, set(_files(out)), None)
+        _fail(out, "write to the output folder", exc)
+    return folder
 
 
 class Stream:
@@ -189,17 +223,16 @@ class Stream:
         return self.folder.path
 
     def start(self, table: np.ndarray | None = None) -> None:
-        """The scene files and the time series' header (with the rows of ``table``: a
-        resumed run's rows up to its checkpoint, rows the killed run flushed after it
-        dropped). Nothing else of a previous run is read."""
-        # the manifest first: a folder killed from here on is known as this run's
-        self.folder.write_manifest(False, self.name)
-        resolved_text = yaml.safe_dump(self.resolved, sort_keys=False)
-        atomic_write(self.path / SCENE_AS_WRITTEN, self.scene_text if self.scene_text
-                     is not None else resolved_text)
-        atomic_write(self.path / SCENE_RESOLVED,
-                     "# the scene as it ran: scene.yaml with any overrides merged in\n"
-                     + resolved_text)
+        """The scene files, the time series' header and a first summary; for a resumed run
+        (``table``: its rows up to the checkpoint) the time series rewritten with those rows
+        alone (rows the stopped run flushed after its checkpoint are dropped)."""
+        if table is None:              # a resumed run keeps the scene files it wrote
+            resolved_text = yaml.safe_dump(self.resolved, sort_keys=False)
+            atomic_write(self.path / SCENE_AS_WRITTEN, self.scene_text if self.scene_text
+                         is not None else resolved_text)
+            atomic_write(self.path / SCENE_RESOLVED,
+                         "# the scene as it ran: scene.yaml with any overrides merged in\n"
+                         + resolved_text)
         rows = table if table is not None else np.zeros((0, len(self.columns)))
         atomic_write(self.path / TIMESERIES, ",".join(self.columns) + "\n" + _rows(rows))
         self.rows = rows.shape[0]

@@ -826,8 +826,6 @@ def _rigid_feedforward(r: _Reader, folder: str, same: dict, m: int) -> tuple:
     """The feathering torque tau_th over the first recorded period (m steps) of the rigid run
     in `folder` (a path from the current directory), after checking that it is a rigid run
     of this scene (`same`: _same_flight)."""
-    from pathlib import Path
-
     from . import output
 
     key = "torsion.feedforward.from"

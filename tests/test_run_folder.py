@@ -122,7 +122,10 @@ SNAPSHOTS = {"output": {"snapshots": {"every": 0.0096}}}
     ("tethered.yaml", SNAPSHOTS, 25),       # stopped in the warm-up
     ("tethered.yaml", SNAPSHOTS, 61),       # in the recording, between snapshots
     ("free_flight.yaml", {}, 55),           # in free flight (Heun)
-    ("free_flight_torsion.yaml", {}, 60),   # strongly coupled, with a computed feedforward
+    # strongly coupled, with a computed feedforward (its rigid run's 80 steps are the first
+    # 80 calls of stop()); stopped after recorded step 20, whose t + dt is not 21 dt to the
+    # bit
+    ("free_flight_torsion.yaml", {}, 80 + 61),
 ])
 def test_a_resumed_butterfly_run_is_bitwise_the_uninterrupted_one(tmp_path, uninterrupted,
                                                                    scene, over, stop_at):
@@ -136,7 +139,22 @@ def test_a_resumed_butterfly_run_is_bitwise_the_uninterrupted_one(tmp_path, unin
     assert figure in [p.name for p in res.figures]
 
 
+def test_a_stop_in_the_rigid_feedforwards_run_stops_the_torsion_run(tmp_path):
+    """A torsion scene first flies the rigid wing for its feedforward: a stop there ends
+    the whole run, interrupted, with no rows and nothing to resume (no checkpoint)."""
+    from taichi_flap.scene import read_yaml
+
+    raw = read_yaml(ROOT / "scenes" / "free_flight_torsion.yaml")
+    raw.pop("output", None)
+    res = api.run(raw, COARSE, outdir=tmp_path / "t", stop=_stop_after(5))
+    assert res.interrupted and res.error is None and res.table.shape[0] == 0
+    assert not (tmp_path / "t" / run_folder.CHECKPOINT).exists()
+
+
 def test_resume_refuses_another_scene_and_a_finished_run(tmp_path):
+    with pytest.raises(api.OutputError, match="no such run folder"):
+        api.run(WING, outdir=tmp_path / "typo", resume=True)
+    assert not (tmp_path / "typo").exists()
     out = tmp_path / "run"
     api.run(WING, outdir=out, stop=_stop_after(3))
     with pytest.raises(api.OutputError, match="another scene"):
@@ -164,18 +182,40 @@ def test_a_run_refuses_an_occupied_folder_and_overwrite_removes_the_old_run_alon
     assert cli.main(["run", str(p), "-o", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--overwrite" in err
-    (out / ".summary.json.k3j9x.tmp").write_text("{")      # a kill in an atomic write
+    (out / ".summary.json.k3j9x0ab.tmp").write_text("{")   # a kill in an atomic write
     assert cli.main(["run", str(p), "-o", str(out), "--quiet", "--overwrite"]) == 0
     assert not (out / "snapshots").exists() and not list(out.glob(".*"))
     assert (out / "notes.txt").read_text() == "mine"
     assert "notes.txt" not in run_folder.read_manifest(out)["files"]
-    # a folder of other files is never a run's, --overwrite or not
+    # the run's own scene.yaml, edited and run again into its folder: kept as edited
+    edited = "# edited\n" + (out / "scene.yaml").read_text()
+    (out / "scene.yaml").write_text(edited)
+    assert cli.main(["run", str(out / "scene.yaml"), "-o", str(out), "--quiet",
+                     "--overwrite"]) == 0
+    assert (out / "scene.yaml").read_text() == edited
+    # a folder of other files is never a run's, --overwrite or not, and nothing in it goes
     other = tmp_path / "other"
     other.mkdir()
     (other / "data.csv").write_text("1,2\n")
+    (other / ".data.csv.a1b2c3d4.tmp").write_text("another program's")
     assert cli.main(["run", str(p), "-o", str(other), "--quiet", "--overwrite"]) == 2
     assert "holds no run of taichi_flap" in capsys.readouterr().err
-    assert _files(other) == ["data.csv"]
+    assert sorted(f.name for f in other.iterdir()) == [".data.csv.a1b2c3d4.tmp", "data.csv"]
+
+
+def test_overwrite_takes_a_run_folder_from_before_manifests(tmp_path):
+    """A run folder written before there were manifests (a convergence level's, with the
+    study's level.json beside it): --overwrite removes the run's files, keeps the rest."""
+    out = tmp_path / "level_00"
+    out.mkdir()
+    for name in ("summary.json", "timeseries.csv", "scene.yaml", "level.json"):
+        (out / name).write_text("{}")
+    with pytest.raises(api.OutputError, match="holds a run"):
+        api.run(WING, outdir=out)
+    api.run(WING, outdir=out, overwrite=True)
+    assert (out / "level.json").read_text() == "{}"
+    assert "level.json" not in run_folder.read_manifest(out)["files"]
+    assert output.read_run(out)[0]["complete"] is True
 
 
 def test_an_unwritable_folder_is_found_before_anything_is_computed(tmp_path, monkeypatch):
