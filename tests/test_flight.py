@@ -82,19 +82,23 @@ def test_tethered_scene_runs_and_writes_its_outputs(tmp_path):
 
 
 def test_free_flight_scene_runs_and_records_the_thorax(tmp_path):
+    """One free period at 100 steps a period, where the flight is still resolved (the
+    pitch after it: 1.90 rad, against 1.95 and 1.96 rad at 200 and 400 steps a period; in
+    a second period this untrimmed flight somersaults, and at 100 steps a period that
+    tumble, 14 rad, hangs on the last bits of the arithmetic)."""
     p = tmp_path / "free.yaml"
     d = yaml.safe_load((SCENES / "free_flight.yaml").read_text())
-    d["time"] = {"steps_per_period": 100, "periods": 2, "warmup_periods": 1}
+    d["time"] = {"steps_per_period": 100, "periods": 1, "warmup_periods": 1}
     p.write_text(yaml.safe_dump(d))
     out = tmp_path / "out"
     assert cli.main(["run", str(p), "-o", str(out), "--quiet"]) == 0
     s = json.loads((out / "summary.json").read_text())
-    assert s["error"] is None and len(s["period_states"]) == 3
+    assert s["error"] is None and len(s["period_states"]) == 2
     # the scene's output block: snapshots every T/20 (and the video's T/40 between them:
-    # 81 over the two periods), two Fig. 6 fields, the video and the ParaView collection
-    assert len(list((out / "snapshots").glob("*.npz"))) == 81
+    # 41 over the period), two Fig. 6 fields, the video and the ParaView collection
+    assert len(list((out / "snapshots").glob("*.npz"))) == 41
     for name in ("fields/field_0.000000.png", "fields/field_0.024000.csv", "wake.mp4",
-                 "snapshots.pvd", "snapshots/0080.vtp"):
+                 "snapshots.pvd", "snapshots/0040.vtp"):
         assert (out / name).is_file(), name
     tb = np.genfromtxt(out / "timeseries.csv", delimiter=",", names=True)
     assert np.all(np.isfinite(tb["x"])) and tb["x"][-1] > tb["x"][0]     # it moves forward
