@@ -127,7 +127,7 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     The first run initialises Taichi for the process (taichi_flap/runtime.py) and holds the
     BLAS behind NumPy to one thread from then on, for the caller's own NumPy too.
     """
-    from . import monitor as monitor_mod, run_folder
+    from . import __version__, monitor as monitor_mod, run_folder
 
     sc = load(scene_or_path, overrides)
     out = Path(outdir) if outdir is not None else None
@@ -136,16 +136,15 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     folder = None
     ckpt = None
     as_written = _as_written(sc)       # before the claim: --overwrite may remove that file
+    digest = _digest(sc)
     if out is not None:
         folder = run_folder.claim(out, sc.name, overwrite=overwrite, resume=resume)
         ckpt = folder.checkpoint
-        from . import __version__
-
         if ckpt is not None and str(ckpt.get("version")) != __version__:
             raise OutputError(f"{out}: its checkpoint was written by taichi_flap "
                               f"{str(ckpt.get('version'))[:20]}, this is {__version__}: "
                               "resume it with that version")
-        if ckpt is not None and str(ckpt["scene_sha256"]) != _digest(sc):
+        if ckpt is not None and str(ckpt["scene_sha256"]) != digest:
             raise OutputError(f"{out}: its checkpoint is of another scene than "
                               f"{str(sc.file)[:80]} (resume with the scene and overrides it "
                               "ran with: its scene.resolved.yaml)")
@@ -182,9 +181,7 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
         except OSError as exc:
             raise OutputError(f"cannot write the results to {out}: "
                               f"{exc.strerror or exc}") from None
-    from . import __version__
-
-    meta = {"scene_sha256": _digest(sc), "backend": used, "version": __version__}
+    meta = {"scene_sha256": digest, "backend": used, "version": __version__}
     extra_state = lambda: {**meta, **(recorder.state() if recorder is not None else {})}
     watch = None
     if stream is not None or stop is not None:

@@ -671,11 +671,9 @@ def _trim(args) -> int:
 
 
 def _floquet(args) -> int:
-    import json
-
     from . import scene as scene_mod
     from .errors import SceneError
-    from .output import atomic_write, _json_safe
+    from .output import atomic_write, json_text
     from .studies import periodic, runner, study
 
     try:
@@ -711,7 +709,7 @@ def _floquet(args) -> int:
     block["scene"], block["overrides"] = str(args.scene), over
     if args.out:
         try:
-            atomic_write(args.out, json.dumps(_json_safe(block), indent=2) + "\n")
+            atomic_write(args.out, json_text(block))
         except OSError as exc:
             print(f"error: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
             return 2

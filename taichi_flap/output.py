@@ -58,8 +58,9 @@ def _json_safe(v):
 
 
 def json_text(obj) -> str:
-    """obj as indented JSON text (non-finite numbers as null), newline-terminated."""
-    return json.dumps(_json_safe(obj), indent=2, allow_nan=False) + "\n"
+    """obj as indented JSON text (non-finite numbers as null, anything else JSON cannot hold
+    as its str), newline-terminated."""
+    return json.dumps(_json_safe(obj), indent=2, allow_nan=False, default=str) + "\n"
 
 
 def read_run(outdir) -> tuple[dict, tuple, np.ndarray]:

@@ -530,7 +530,7 @@ def write_summary(outdir: Path, summary: dict) -> None:
     from .. import output
 
     output.atomic_write(Path(outdir) / "summary.json",
-                        json.dumps(output._json_safe(summary), indent=2) + "\n")
+                        output.json_text(summary))
 
 
 def periodic_yaml(found: dict, summary: dict, scene_path) -> str:

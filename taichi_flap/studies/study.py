@@ -9,7 +9,6 @@ atomically.
 from __future__ import annotations
 
 import io
-import json
 import math
 import re
 import sys
@@ -20,7 +19,7 @@ import numpy as np
 
 from .. import scene as scene_mod
 from ..errors import SceneError
-from ..output import _json_safe, atomic_write
+from ..output import atomic_write, json_text
 from . import converge, runner
 
 
@@ -440,7 +439,7 @@ def execute(p: Plan, workers: int | None = None, quiet: bool = False, executor=N
     outcomes = runner.run_levels(p.levels, workers=workers, executor=executor, on_done=on_done)
     names, table, notes = _metric_table(p, outcomes)
     doc = document(p, outcomes, names, table, notes)
-    text = json.dumps(_json_safe(doc), indent=2, allow_nan=False, default=str) + "\n"
+    text = json_text(doc)
     atomic_write(p.outdir / "convergence.csv", _csv(p, outcomes, names, table))
     atomic_write(p.outdir / "convergence.json", text)
     from . import plots
