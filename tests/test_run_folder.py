@@ -305,15 +305,17 @@ def test_a_signal_stops_the_command_with_its_results_and_resume_finishes_it(
     if sig != signal.SIGKILL:
         assert stderr.count("\n") == 1 and "--resume" in stderr, stderr
         assert summary["interrupted"] is True
-    assert not [f for f in _files(out) if f.rsplit("/", 1)[-1].startswith(".")]
+    hidden = lambda: [f for f in _files(out) if f.rsplit("/", 1)[-1].startswith(".")]
     if sig != signal.SIGKILL:
+        assert not hidden()                 # an orderly stop leaves no temporary file
         return
+    # a kill may land in an atomic write and leave its temporary file: the resume removes it
     r = subprocess.run(cmd[:5] + ["--resume", str(out), "--quiet"], cwd=ROOT,
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0 and r.stdout == r.stderr == "", r.stderr
     summary, _, table = output.read_run(out)
     assert summary["complete"] is True and table.shape[0] == steps
-    assert np.array_equal(table[:, 0], np.arange(steps))
+    assert np.array_equal(table[:, 0], np.arange(steps)) and not hidden()
 
 
 def test_quiet_is_quiet_for_a_butterfly(tmp_path):
