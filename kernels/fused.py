@@ -12,7 +12,9 @@ the solve, the wing's velocity at its own midpoints runs in one thread for a sma
 in parallel for a large one (the caller's choice). For a small wing (tens of panels) the
 whole evaluation is one launch, evaluate_small, with the dense solve done inside it in one
 thread: on the 2-core machine of issue 10 an array argument cost 10-18 us, so that saves
-the second launch's arguments and the LAPACK call from Python.
+the second launch's arguments and the LAPACK call from Python. The solver binds
+evaluate_small and lattice_velocity once (kernels/prepared.py), so on the CPU their arguments
+no longer cost anything per launch; the two-launch path and the queries are plain calls.
 """
 import taichi as ti
 

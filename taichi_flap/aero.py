@@ -75,13 +75,14 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 import taichi as ti
 
 from . import runtime
 from .errors import NumericalError
-from .kernels import biot_savart, fused, lattice, treecode
+from .kernels import biot_savart, fused, lattice, prepared, treecode
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
 # Biot-Savart evaluations above which the wing's sum at its own midpoints (after the solve)
@@ -90,8 +91,11 @@ _MIRROR = np.array([1.0, -1.0, 1.0])
 PARALLEL_SELF_SUM = 200_000
 # panels up to which an evaluation is one launch with the dense solve inside it
 # (fused.evaluate_small, in one thread: 40 unknowns about 25 us, 64 about 0.1 ms) rather than
-# two launches around a LAPACK call (each array argument of a launch costs Taichi about a
-# dozen microseconds, and the call from Python about 40); CPU only
+# two launches around a LAPACK call (each array argument of a plain launch costs Taichi about
+# a dozen microseconds, and the call from Python about 40); CPU only. That launch and the
+# roll-up's direct sum are bound once (kernels/prepared.py): an evaluation copies its inputs
+# into the bound arrays and its results out of them, and Taichi's per-call handling of the
+# arguments (2.5 ms of a butterfly evaluation's 4.6, issue 10) is gone
 SMALL_SOLVE = 64
 # segments of the whole lattice from which method "auto" rolls the wake up with the treecode:
 # tools/bench_tree.py measured the direct sum 0.94 x the tree's time at 1e4 segments and
@@ -228,6 +232,8 @@ class VortexLattice:
         # the one-launch solve's factors (npan^2: only for a small wing)
         self.lu = _taichi((npan, npan) if self.one_launch else (1, 1))
         self.status = np.zeros(1, dtype=np.int32)
+        self._small = None      # the one-launch evaluation, bound on its first use
+        self._roll = None       # the roll-up's direct sum, bound on its first use
         self.wake_lines = np.zeros((3, cap, ns + 1))
         self.wake_gamma = np.zeros((cap, ns))
         self.wake_age = np.zeros(cap)           # s since each line's vorticity was shed
@@ -286,7 +292,7 @@ class VortexLattice:
         module docstring)."""
         r1 = self.nc + 1 + self.n_rows
         n_seg = lattice.segment_count(r1, self.ns)
-        if method == "direct" or (method == "auto" and n_seg < TREE_MIN_SEGMENTS):
+        if self._direct(n_seg, method):
             fused.lattice_velocity(res.ring, res.gamma, res.shed_line, self.wake_lines,
                                    self.wake_gamma, line_c2, 0, r1, pts, pt_c2, n_pts, self.sym,
                                    self.seg_a, self.seg_b, self.seg_g, self.seg_c2, out,
@@ -299,6 +305,29 @@ class VortexLattice:
             self.tree = treecode.SegmentTree(theta=self.cfg.tree_theta)
         self.tree.velocity(pts, pt_c2, n_pts, self.seg_a, self.seg_b, self.seg_g, self.seg_c2,
                            n_seg, self.sym, out)
+
+    @staticmethod
+    def _direct(n_seg: int, method: str) -> bool:
+        """Whether a sum over n_seg segments is the direct one under ``method``."""
+        return method == "direct" or (method == "auto" and n_seg < TREE_MIN_SEGMENTS)
+
+    def _bind_rollup(self) -> SimpleNamespace:
+        """The roll-up's direct sum (fused.lattice_velocity at the material vertices and the
+        trailing edge) bound to arrays of its own for the wing state (copied in) and the
+        velocities (read out), beside the lattice's targets, wake and scratch
+        (kernels/prepared.py)."""
+        nc, ns = self.nc, self.ns
+        grid = (3, nc + 1, ns + 1)
+        b = SimpleNamespace(ring=np.zeros(grid), gamma=np.zeros(nc * ns),
+                            shed_line=np.zeros((3, ns + 1)),
+                            line_c2=np.zeros_like(self.line_c2),
+                            out=np.zeros_like(self.rollup_pts))
+        b.launch = prepared.Prepared(
+            fused.lattice_velocity, b.ring, b.gamma, b.shed_line, self.wake_lines,
+            self.wake_gamma, b.line_c2, 0, nc + 1, self.rollup_pts, self.rollup_c2, 0, self.sym,
+            self.seg_a, self.seg_b, self.seg_g, self.seg_c2, b.out, self.partial)
+        self._roll = b
+        return b
 
     # ------------------------------------------------------------------ the two operations
     def evaluate(self, X, Xd, camber=None) -> AeroLoads:
@@ -324,28 +353,33 @@ class VortexLattice:
         # geometry, segment table, the wake's velocity at the collocation points and the
         # midpoints, influence matrix and right-hand side: one launch (with the solve and the
         # loads for a small wing)
-        ring = np.empty((3, nc + 1, ns + 1))
-        shed_line = np.empty((3, ns + 1))
         t = self.steps * self.cfg.dt
-        fp = np.empty((3, npan))
-        mp = np.empty((3, npan))
         if self.one_launch:
-            gamma = np.empty(npan)
-            fused.evaluate_small(X, Xd, self.s_frac, cz_ring, cz_pan, self.lift,
-                                 self.v_inf_k, self._te_velocity(), travel, self.sym, ring,
-                                 self.ring_d, shed_line, self.pts, self.pts_d,
-                                 self.pts_c2, self.normal, self.area, self.gamma_prev,
-                                 self.wake_lines, self.wake_gamma, line_c2, self.n_rows,
-                                 self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.W, self.u,
-                                 self.partial, self.A, self.rhs, self.lu, gamma, self.status,
-                                 self.cfg.rho, self.cfg.dt, self.normal_loads, fp, mp)
+            small = self._small or self._bind_small()
+            np.copyto(small.X, X)
+            np.copyto(small.Xd, Xd)
+            if camber is not None:
+                np.copyto(small.cz_ring, cz_ring)
+                np.copyto(small.cz_pan, cz_pan)
+            elif small.cambered:
+                small.cz_ring.fill(0.0)
+                small.cz_pan.fill(0.0)
+            small.cambered = camber is not None
+            np.copyto(small.u_te, self._te_velocity())
+            np.copyto(small.line_c2, line_c2)
+            small.launch(travel=travel, n_rows=self.n_rows)
             status = int(self.status[0])
             if status == 1:
                 raise NumericalError(self.steps, t,
                                      "non-finite influence matrix or right-hand side")
             if status == 2:
                 raise NumericalError(self.steps, t, "singular influence matrix (a zero pivot)")
-            return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t)
+            return self._totals(small.gamma.copy(), small.force.copy(), small.moment.copy(),
+                                small.ring.copy(), small.shed_line.copy(), line_c2, t)
+        ring = np.empty((3, nc + 1, ns + 1))
+        shed_line = np.empty((3, ns + 1))
+        fp = np.empty((3, npan))
+        mp = np.empty((3, npan))
         fused.before_solve(X, Xd, self.s_frac, cz_ring, cz_pan, self.lift, self.v_inf_k,
                            self._te_velocity(), travel, self.sym, ring,
                            self.ring_d, shed_line, self.pts, self.pts_d, self.pts_c2,
@@ -365,6 +399,30 @@ class VortexLattice:
                           self.area, self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.u,
                           fp, mp, self.parallel_self_sum)
         return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t)
+
+    def _bind_small(self) -> SimpleNamespace:
+        """The one-launch evaluation (fused.evaluate_small) bound to arrays of its own: the
+        inputs an evaluation copies in (flat grid and its velocities, camber, the trailing
+        edge's induced velocity, the lines' cores) and the outputs it copies out, beside the
+        lattice's own scratch and wake (kernels/prepared.py)."""
+        nc, ns = self.nc, self.ns
+        npan = nc * ns
+        grid = (3, nc + 1, ns + 1)
+        b = SimpleNamespace(X=np.zeros(grid), Xd=np.zeros(grid),
+                            cz_ring=np.zeros((2, nc + 1, ns + 1)), cz_pan=np.zeros((5, npan)),
+                            cambered=False, u_te=np.zeros((3, ns + 1)),
+                            line_c2=np.zeros_like(self.line_c2), ring=np.zeros(grid),
+                            shed_line=np.zeros((3, ns + 1)), gamma=np.zeros(npan),
+                            force=np.zeros((3, npan)), moment=np.zeros((3, npan)))
+        b.launch = prepared.Prepared(
+            fused.evaluate_small, b.X, b.Xd, self.s_frac, b.cz_ring, b.cz_pan, self.lift,
+            self.v_inf_k, b.u_te, 0.0, self.sym, b.ring, self.ring_d, b.shed_line, self.pts,
+            self.pts_d, self.pts_c2, self.normal, self.area, self.gamma_prev, self.wake_lines,
+            self.wake_gamma, b.line_c2, 0, self.seg_a, self.seg_b, self.seg_g, self.seg_c2,
+            self.W, self.u, self.partial, self.A, self.rhs, self.lu, b.gamma, self.status,
+            self.cfg.rho, self.cfg.dt, self.normal_loads, b.force, b.moment)
+        self._small = b
+        return b
 
     def _totals(self, gamma, fp, mp, ring, shed_line, line_c2, t) -> AeroLoads:
         """The evaluation's AeroLoads from its circulation and per-panel loads (the mirror
@@ -434,8 +492,18 @@ class VortexLattice:
         pts[:, npts:npts + m] = result.ring[:, self.nc, :]
         c2[:npts] = np.repeat(line_c2[self.nc + 2:self.nc + 2 + nl], m)
         c2[npts:npts + m] = self.r0_2
-        out = np.empty((3, npts + m))
-        self._lattice_velocity(result, line_c2, pts, c2, npts + m, out, self.cfg.wake_method)
+        r1 = self.nc + 1 + nl
+        if self._direct(lattice.segment_count(r1, self.ns), self.cfg.wake_method):
+            roll = self._roll or self._bind_rollup()
+            np.copyto(roll.ring, result.ring)
+            np.copyto(roll.gamma, result.gamma)
+            np.copyto(roll.shed_line, result.shed_line)
+            np.copyto(roll.line_c2, line_c2)
+            roll.launch(r1=r1, n_pts=npts + m)
+            out = roll.out[:, :npts + m]
+        else:
+            out = np.empty((3, npts + m))
+            self._lattice_velocity(result, line_c2, pts, c2, npts + m, out, self.cfg.wake_method)
         if not np.all(np.isfinite(out)):
             raise NumericalError(n_step, n_step * self.cfg.dt, "non-finite wake velocity")
         te = slice(self.cap * m, None)

@@ -166,6 +166,16 @@ def breakdown(sc) -> tuple[dict, dict]:
     targets += [(multibody, n, MULTIBODY)
                 for n in ("poses", "dynamics_parts", "point_jacobian", "angular_jacobian",
                           "wrench_to_generalised", "solve_partitioned")]
+    try:                    # the bound launches (kernels/prepared.py), by their kernel
+        from taichi_flap.kernels import prepared
+    except ImportError:     # a version before them
+        pass
+    else:                   # (a bound kernel must stay unwrapped)
+        bound = ("evaluate_small", "lattice_velocity")
+        targets = [t for t in targets if not (t[0] is fused and t[1] in bound)]
+        targets += [(prepared.Prepared, "__call__",
+                     lambda self, *a, **k: ROLLUP_LAUNCH if "lattice_velocity" in
+                     self._kernel.__name__ else EVAL_LAUNCHES)]
     targets = [t for t in targets if hasattr(t[0], t[1])]
     saved = [(mod, name, getattr(mod, name)) for mod, name, _ in targets]
     keys = [EVAL_LAUNCHES, LAPACK, EVAL_REST, ROLLUP_LAUNCH, ROLLUP_REST, ADVANCE_REST,
@@ -175,8 +185,9 @@ def breakdown(sc) -> tuple[dict, dict]:
     depth = dict.fromkeys(keys, 0)
     stack = []          # per active wrapper: the time spent in the wrappers it called
 
-    def timed(fn, key):
+    def timed(fn, line):
         def wrapper(*a, **k):
+            key = line(*a, **k) if callable(line) else line
             if depth[key]:          # nested in the same line (dynamics_parts -> point_jacobian)
                 return fn(*a, **k)
             depth[key] += 1
