@@ -12,10 +12,12 @@ plain call, bit for bit (tests/test_prepared.py).
 The fast path uses Taichi's launch context directly, which Taichi 1.7 documents nowhere. It
 is taken only on the CPU backend and on Taichi 1.7, where its behaviour was read and is
 tested; anywhere else (a GPU, another Taichi) the launch is the plain call with the bound
-arguments, with the same results. On the CPU the launcher turns a Taichi ndarray's device
-allocation into its host pointer inside the context on the first launch and marks it done,
-so a reused context must have its Taichi ndarrays bound again before every launch (NumPy
-arrays are host pointers already); that costs a few microseconds each.
+arguments, with the same results. Every array is bound by its host address, a Taichi
+ndarray too (on the CPU its memory is host memory): Taichi's CPU launcher turns an ndarray
+bound as such into its host pointer inside the context on the first launch and marks it
+done, so that a reused context then writes through a stale pointer (it did, here: heap
+corruption from the second launch on), and binding it again before every launch cost
+3-7 us an ndarray.
 
 Owns no arrays and knows nothing of the solver: it binds what it is given.
 """
@@ -71,7 +73,6 @@ class Prepared:
         prog = impl.get_runtime().prog
         ctx = t_kernel.make_launch_context()
         self._scalar_setters = {}
-        self._ndarrays = []
         for i, (arg, meta) in enumerate(zip(self._args, primal.arguments)):
             ann = meta.annotation
             if isinstance(ann, template):
@@ -82,7 +83,12 @@ class Prepared:
             elif id(ann) in primitive_types.integer_type_ids:
                 self._scalar_setters[i] = (ctx.set_arg_int, int)
             elif isinstance(arg, Ndarray):
-                self._ndarrays.append((idx, arg.arr))
+                # on the CPU an ndarray's memory is host memory: bound by its address like a
+                # NumPy array, it needs no binding again (module docstring)
+                nd = arg.arr
+                ctx.set_arg_external_array_with_shape(
+                    idx, int(prog.get_ndarray_data_ptr_as_int(nd)),
+                    nd.nelement() * nd.element_size(), tuple(nd.total_shape()), 0)
                 continue
             elif isinstance(arg, np.ndarray):
                 ctx.set_arg_external_array_with_shape(idx, int(arg.ctypes.data), arg.nbytes,
@@ -108,7 +114,4 @@ class Prepared:
         if self._ctx is None:
             self._kernel(*self._args)
             return
-        ctx = self._ctx
-        for idx, arr in self._ndarrays:
-            ctx.set_arg_ndarray(idx, arr)
-        self._prog.launch_kernel(self._compiled, ctx)
+        self._prog.launch_kernel(self._compiled, self._ctx)
