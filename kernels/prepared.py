@@ -32,30 +32,70 @@ _FAST_TAICHI = (1, 7)
 class Prepared:
     """``kernel(*args)`` ready to launch again and again.
 
-    kernel: a ``@ti.kernel`` function without template arguments; args: its arguments in
-    order, every array C-contiguous. The arrays stay bound (the object keeps them alive):
-    write them in place, never rebind them. ``prepared(name=value, ...)`` launches with
-    new values of scalar arguments, which then stay until changed again.
+    kernel: a ``@ti.kernel`` function whose arguments are scalars (floating point or signed
+    integer) and ndarrays of a scalar dtype; args: its arguments in order, each array a
+    C-contiguous NumPy array or a Taichi ndarray. The arrays stay bound (the object keeps
+    them alive): write them in place, never rebind them. ``prepared(name=value, ...)``
+    launches with new values of scalar arguments, which then stay until changed again.
     """
 
     def __init__(self, kernel, *args):
+        from taichi.lang._ndarray import Ndarray
+        from taichi.lang.util import cook_dtype
+        from taichi.types.utils import is_signed
+        from taichi.types import ndarray_type, primitive_types
+
         self._kernel = kernel
-        self._args = list(args)
-        self._names = {}
         primal = kernel._primal
+        name = primal.func.__name__
         if len(args) != len(primal.arguments):
-            raise TypeError(f"{primal.func.__name__} takes {len(primal.arguments)} arguments, "
-                            f"got {len(args)}")
+            raise TypeError(f"{name} takes {len(primal.arguments)} arguments, got {len(args)}")
+        self._args = []
+        self._names = {}
+        self._kinds = []        # per argument: "f" or "i" (a scalar), "array"
         for i, (arg, meta) in enumerate(zip(args, primal.arguments)):
+            ann = meta.annotation
             self._names[meta.name] = i
-            if isinstance(arg, np.ndarray) and not arg.flags.c_contiguous:
-                raise ValueError(f"argument {meta.name} is not C-contiguous")
-            if isinstance(arg, (bool, np.generic)):
-                self._args[i] = arg.item() if isinstance(arg, np.generic) else int(arg)
+            if id(ann) in primitive_types.real_type_ids:
+                kind = "f"
+            elif id(ann) in primitive_types.integer_type_ids and is_signed(cook_dtype(ann)):
+                kind = "i"
+            elif (isinstance(ann, ndarray_type.NdarrayType)
+                  and (ann.dtype is None or id(ann.dtype) in primitive_types.type_ids)):
+                kind = "array"
+                if isinstance(arg, np.ndarray):
+                    if not arg.flags.c_contiguous:
+                        raise ValueError(f"argument {meta.name} is not C-contiguous")
+                elif not isinstance(arg, Ndarray):
+                    raise TypeError(f"argument {meta.name} needs an array, got "
+                                    f"{type(arg).__name__}")
+            else:
+                raise TypeError(f"{name}: argument {meta.name} ({ann}) is not supported: "
+                                f"scalars and ndarrays of a scalar dtype only")
+            self._kinds.append(kind)
+            self._args.append(arg if kind == "array" else self._scalar(meta.name, kind, arg))
         self._ctx = None
         if (tuple(ti.__version__[:2]) == _FAST_TAICHI
                 and ti.lang.impl.current_cfg().arch in (ti.x64, ti.arm64)):
             self._bind(primal)
+
+    @staticmethod
+    def _scalar(name: str, kind: str, value):
+        """value as the Python float or int the argument takes; TypeError otherwise."""
+        if isinstance(value, np.generic):
+            value = value.item()
+        if kind == "f" and isinstance(value, (int, float)):
+            return float(value)
+        if kind == "i" and isinstance(value, int):
+            return int(value)
+        raise TypeError(f"{name} takes {'a number' if kind == 'f' else 'an integer'}, got "
+                        f"{value!r}")
+
+    @property
+    def args(self) -> tuple:
+        """The bound arguments, with the scalars' current values: kernel(*args) is the plain
+        call of the next launch."""
+        return tuple(self._args)
 
     @property
     def fast(self) -> bool:
@@ -65,23 +105,16 @@ class Prepared:
     def _bind(self, primal) -> None:
         from taichi.lang import impl
         from taichi.lang._ndarray import Ndarray
-        from taichi.lang.kernel_impl import template
-        from taichi.types import primitive_types
 
         key = primal.ensure_compiled(*self._args)
         t_kernel = primal.compiled_kernels[key]
         prog = impl.get_runtime().prog
         ctx = t_kernel.make_launch_context()
-        self._scalar_setters = {}
-        for i, (arg, meta) in enumerate(zip(self._args, primal.arguments)):
-            ann = meta.annotation
-            if isinstance(ann, template):
-                raise TypeError(f"{meta.name}: template arguments are not supported")
-            idx = (i,)
-            if id(ann) in primitive_types.real_type_ids:
-                self._scalar_setters[i] = (ctx.set_arg_float, float)
-            elif id(ann) in primitive_types.integer_type_ids:
-                self._scalar_setters[i] = (ctx.set_arg_int, int)
+        self._setters = {"f": ctx.set_arg_float, "i": ctx.set_arg_int}
+        for i, (arg, kind) in enumerate(zip(self._args, self._kinds)):
+            idx = (i,)          # no template arguments: Taichi's index is the position
+            if kind != "array":
+                self._setters[kind](idx, arg)
             elif isinstance(arg, Ndarray):
                 # on the CPU an ndarray's memory is host memory: bound by its address like a
                 # NumPy array, it needs no binding again (module docstring)
@@ -89,15 +122,9 @@ class Prepared:
                 ctx.set_arg_external_array_with_shape(
                     idx, int(prog.get_ndarray_data_ptr_as_int(nd)),
                     nd.nelement() * nd.element_size(), tuple(nd.total_shape()), 0)
-                continue
-            elif isinstance(arg, np.ndarray):
+            else:
                 ctx.set_arg_external_array_with_shape(idx, int(arg.ctypes.data), arg.nbytes,
                                                       arg.shape, 0)
-                continue
-            else:
-                raise TypeError(f"{meta.name}: unsupported argument {type(arg).__name__}")
-            setter, cast = self._scalar_setters[i]
-            setter(idx, cast(arg))
         self._compiled = prog.compile_kernel(prog.config(), prog.get_device_caps(), t_kernel)
         self._prog = prog
         self._ctx = ctx
@@ -105,13 +132,13 @@ class Prepared:
     def __call__(self, **scalars) -> None:
         for name, value in scalars.items():
             i = self._names[name]
-            if not isinstance(self._args[i], (int, float)):
+            kind = self._kinds[i]
+            if kind == "array":
                 raise TypeError(f"{name} is an array argument: write it in place")
-            self._args[i] = value
+            value = self._args[i] = self._scalar(name, kind, value)
             if self._ctx is not None:
-                setter, cast = self._scalar_setters[i]
-                setter((i,), cast(value))
+                self._setters[kind]((i,), value)
         if self._ctx is None:
             self._kernel(*self._args)
-            return
-        self._prog.launch_kernel(self._compiled, self._ctx)
+        else:
+            self._prog.launch_kernel(self._compiled, self._ctx)

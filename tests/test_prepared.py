@@ -144,7 +144,8 @@ def test_an_evaluations_results_are_its_own():
     Xd = np.zeros_like(X)
     Xd[2] = -0.3
     first = vl.evaluate(X, Xd)
-    kept = {k: np.array(getattr(first, k)) for k in ("gamma", "force_panel", "ring")}
+    kept = {k: np.array(getattr(first, k))
+            for k in ("gamma", "force_panel", "moment_panel", "ring", "shed_line")}
     X2 = X.copy()
     X2[2] += 0.1 * X[0]
     vl.evaluate(X2, Xd, _camber(vl, 0.05))
@@ -156,3 +157,29 @@ def test_an_evaluations_results_are_its_own():
     np.testing.assert_array_equal(flat_after.gamma, flat_fresh.gamma)
     np.testing.assert_array_equal(flat_after.force, flat_fresh.force)
     assert not np.array_equal(flat_after.gamma, vl.evaluate(X, Xd, _camber(vl, 0.05)).gamma)
+
+
+def test_the_bound_evaluation_is_the_plain_calls_bits():
+    """Over a moving wing's first steps (its wake growing, rolled up every step), each
+    evaluation through the bound launch gives the plain call of fused.evaluate_small on the
+    same arguments bit for bit: circulation, panel loads, ring vertices, shed line."""
+    vl, X = _rect_lattice()
+    small = None
+    for n in range(6):
+        Xn = X.copy()
+        Xn[2] += 0.02 * n * X[0]            # pitching up about the leading edge
+        Xd = np.zeros_like(X)
+        Xd[2] = 0.4 * X[0]
+        res = vl.evaluate(Xn, Xd)
+        small = vl._small
+        outs = {"gamma": small.gamma, "force": small.force, "moment": small.moment,
+                "ring": small.ring, "shed_line": small.shed_line}
+        fresh = {k: np.zeros_like(v) for k, v in outs.items()}
+        swap = {id(v): fresh[k] for k, v in outs.items()}
+        fused.evaluate_small(*(swap.get(id(a), a) for a in small.launch.args))
+        for got, k in ((res.gamma, "gamma"), (res.force_panel, "force"),
+                       (res.moment_panel, "moment"), (res.ring, "ring"),
+                       (res.shed_line, "shed_line")):
+            np.testing.assert_array_equal(got, fresh[k])
+        vl.advance(res)
+    assert small.launch.fast == (runtime.backend() == "cpu") and vl.n_rows == 6

@@ -20,10 +20,11 @@ by other load, the median the typical one). Then the recorded period of one run 
 scene is split, by wrapping the functions below with timers for that run (each line is the
 time spent in its functions less that in the other lines' functions they call, so the
 lines add up to the period): the Taichi launches of the evaluations (fused.evaluate_small
-for the butterfly's 40 panels, its solve inside; before_solve and after_solve for a larger
-wing: the kernels' own work and Taichi's handling of their arguments), the LAPACK solves
+for the butterfly's 40 panels, its solve inside, a launch bound once by kernels/prepared.py,
+so nearly all of it is the kernel's own work; before_solve and after_solve for a larger
+wing, plain calls with Taichi's handling of their arguments), the LAPACK solves
 (the multibody model's small ones only, for a small wing), the rest of VortexLattice.evaluate, the roll-up's launch
-(fused.lattice_velocity) and the rest of VortexLattice._rollup, the rest of
+(fused.lattice_velocity, bound too, or the treecode) and the rest of VortexLattice._rollup, the rest of
 VortexLattice.advance (shedding, the wake's convection), the multibody model and the rest
 (the flight loop, kinematics, recording). The targets (issue 10, on the project's quiet
 2-core reference machine) are <= 0.3 s a period tethered and <= 0.6 s in free flight;
