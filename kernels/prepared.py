@@ -131,7 +131,9 @@ class Prepared:
 
     def __call__(self, **scalars) -> None:
         for name, value in scalars.items():
-            i = self._names[name]
+            i = self._names.get(name)
+            if i is None:
+                raise TypeError(f"{self._kernel.__name__} has no argument {name}")
             kind = self._kinds[i]
             if kind == "array":
                 raise TypeError(f"{name} is an array argument: write it in place")

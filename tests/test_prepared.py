@@ -106,6 +106,13 @@ def test_mistakes_are_named():
     launch = prepared.Prepared(fused.lattice_velocity, *args)
     with pytest.raises(TypeError, match="out is an array argument"):
         launch(out=np.zeros((3, 50)))
+    with pytest.raises(TypeError, match="n_pts takes an integer, got 2.5"):
+        launch(n_pts=2.5)
+    with pytest.raises(TypeError, match="lattice_velocity has no argument n_points"):
+        launch(n_points=3)
+    launch(n_pts=np.int64(3))               # NumPy's scalars are Python's
+    launch(n_pts=np.int64(4))
+    assert launch.args[10] == 4 and type(launch.args[10]) is int
 
 
 def _rect_lattice():
