@@ -133,11 +133,10 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     out = Path(outdir) if outdir is not None else None
     if resume and out is None:
         raise ValueError("resume needs the outdir of the run to continue")
-    folder = None
-    ckpt = None
-    as_written = _as_written(sc)       # before the claim: --overwrite may remove that file
-    digest = _digest(sc)
+    folder = ckpt = as_written = digest = None
     if out is not None:
+        as_written = _as_written(sc)   # before the claim: --overwrite may remove that file
+        digest = _digest(sc)
         folder = run_folder.claim(out, sc.name, overwrite=overwrite, resume=resume)
         ckpt = folder.checkpoint
         if ckpt is not None and str(ckpt.get("version")) != __version__:
@@ -194,11 +193,9 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     except OSError as exc:             # a flush or a checkpoint that could not be written
         raise OutputError(f"cannot write the results to {out}: "
                           f"{exc.strerror or exc}") from None
-    except (KeyError, ValueError) as exc:
-        if ckpt is None:
-            raise
+    except monitor_mod.CheckpointMismatch as exc:
         raise OutputError(f"{out}: its checkpoint does not fit this scene's run "
-                          f"({str(exc)[:120]})") from None
+                          f"({exc})") from None
     interrupted = bool(r.summary.pop("interrupted", False))
     if recorder is not None:
         recorder.finish()
@@ -219,8 +216,7 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
                 from . import pictures
 
                 pictures.after_run(out, sc.output)
-            folder.write_manifest(not interrupted, sc.name)
-            figures = [out / f for f in run_folder.read_manifest(out)["files"]
+            figures = [out / f for f in folder.write_manifest(not interrupted, sc.name)
                        if f.endswith((".png", ".mp4"))]
         except OSError as exc:
             raise OutputError(f"cannot write the results to {out}: "

@@ -26,6 +26,7 @@ import numpy as np
 
 from . import aero, camber, integrate, multibody as mb, trajectory, wing
 from .errors import NumericalError
+from .monitor import Monitor, checkpoint_entries, loop_state, restore_loop
 
 JOINTS = ("th_a", "beta", "eta", "th")
 
@@ -311,15 +312,15 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     tors = sc.torsion
     strong = (coupling or ("strong" if tors is not None else "heun")) == "strong"
     pre_run = 0.0
+    ff = None
     if resume is not None and "loop.ff_table" in resume:
-        pre_run = float(resume["loop.pre_run_s"])
-        sc = dataclasses.replace(sc, torsion=dataclasses.replace(
-            tors, ff_table=tuple(resume["loop.ff_table"].tolist()), ff_source="computed"))
-        tors = sc.torsion
+        with checkpoint_entries():
+            pre_run = float(resume["loop.pre_run_s"])
+            ff = tuple(resume["loop.ff_table"].tolist())
     elif tors is not None and tors.feedforward == "rigid" and not tors.ff_table:
         # the rigid run integrated as the torsion run will be (a free thorax's path depends
         # on the integrator at O(dt^2)), so that undisturbed the two fly the same
-        ff, rigid = rigid_feedforward(sc, strong, monitor and monitor.stop_only)
+        ff, rigid = rigid_feedforward(sc, strong, monitor and Monitor(stop=monitor.stop))
         if ff is None:
             stopped = rigid.summary["interrupted"]       # stopped in it: nothing to resume
             out = FlightRun(sc, columns(sc), np.zeros((0, len(columns(sc)))), error=None
@@ -329,6 +330,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
             out.summary["interrupted"] = stopped
             return out
         pre_run = rigid.summary["wall_time_s"]
+    if ff is not None:
         sc = dataclasses.replace(sc, torsion=dataclasses.replace(
             tors, ff_table=ff, ff_source="computed"))
         tors = sc.torsion
@@ -364,37 +366,30 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     iterations = []
     wall_before = 0.0
     if resume is not None:
-        first, done = int(resume["loop.next_step"]), int(resume["loop.rows"])
-        table[:done] = resume["loop.table"]
-        q, qd = resume["loop.q"].copy(), resume["loop.qd"].copy()
-        iterations = resume["loop.iterations"].astype(int).tolist()
-        wall_before = float(resume["loop.wall_s"])
-        cp.steps = int(resume["loop.committed"])
-        if cp.vl is not None:
-            cp.vl.restore({k[3:]: v for k, v in resume.items() if k.startswith("vl.")})
-        if "loop.a_time" in resume:
+        done, wall_before = restore_loop(resume, table, cp.vl)
+        with checkpoint_entries():
+            first = int(resume["loop.next_step"])
+            q, qd = resume["loop.q"].copy(), resume["loop.qd"].copy()
+            iterations = resume["loop.iterations"].astype(int).tolist()
+            cp.steps = int(resume["loop.committed"])
+            a_time = float(resume["loop.a_time"]) if "loop.a_time" in resume else None
+        if a_time is not None:
             # the strong step's last evaluation (the next step's first, its loads and record),
             # made again at the same time and state against the same committed lattice
-            a_time = float(resume["loop.a_time"])
             a_next = cp.accel(a_time, q, qd, free_rec, keep=True)
     wall = lambda: wall_before + time.perf_counter() - t_wall
     partial = lambda: summarise(sc, table[:done], cols, wall(), None)
-    ff_state = {} if not pre_run else {"loop.ff_table": np.array(tors.ff_table),
-                                       "loop.pre_run_s": pre_run}
+    ff_state = {} if not pre_run else {"ff_table": np.array(tors.ff_table),
+                                       "pre_run_s": pre_run}
 
     def state():
         # a strong step's last evaluation is made again on resume, at its time (a held
         # thorax's state is overwritten after it: resume is for the scenes' runs, not
         # hold=True)
-        out = {"loop.next_step": n + 1, "loop.rows": done, "loop.table": table[:done].copy(),
-               "loop.q": q.copy(), "loop.qd": qd.copy(),
-               "loop.iterations": np.array(iterations, int), "loop.wall_s": wall(),
-               "loop.committed": cp.steps, **ff_state}
-        if a_next is not None:
-            out["loop.a_time"] = a_time
-        if cp.vl is not None:
-            out.update({"vl." + k: v for k, v in cp.vl.state().items()})
-        return out
+        more = {"a_time": a_time} if a_next is not None else {}
+        return loop_state(table, done, wall(), cp.vl, next_step=n + 1, q=q.copy(),
+                          qd=qd.copy(), iterations=np.array(iterations, int),
+                          committed=cp.steps, **ff_state, **more)
 
     interrupted = False
     for n in range(first, total):

@@ -7,6 +7,7 @@ when ``stop()`` says so (a signal, a caller's cancel). Knows nothing of the mode
 """
 from __future__ import annotations
 
+import contextlib
 import time
 from typing import Callable
 
@@ -31,17 +32,16 @@ class Monitor:
         now = time.perf_counter()
         self.last_flush = self.last_checkpoint = now
         self.flushed_rows = 0
-        self.stopped = False
 
     def __call__(self, rows: int, table, summary: Callable[[], dict],
                  state: Callable[[], dict]) -> bool:
         """After a step that is not the run's last: ``rows`` rows of ``table`` are done;
         summary() is the summary so far, state() the loop's checkpoint state. True: stop."""
-        self.stopped = self.stop is not None and bool(self.stop())
+        stopped = self.stop is not None and bool(self.stop())
         if self.stream is None:
-            return self.stopped
+            return stopped
         now = time.perf_counter()
-        checkpoint = self.stopped or (self.checkpoint_every is not None
+        checkpoint = stopped or (self.checkpoint_every is not None
                                       and now - self.last_checkpoint >= self.checkpoint_every)
         if checkpoint:
             extra = self.extra_state() if self.extra_state is not None else {}
@@ -51,12 +51,42 @@ class Monitor:
                       and rows - self.flushed_rows >= self.period_steps)
         # with each checkpoint too: the files then hold at least what it holds
         if checkpoint or per_period or now - self.last_flush >= FLUSH_SECONDS:
-            self.stream.flush(table, rows, summary(), interrupted=self.stopped)
+            self.stream.flush(table, rows, summary(), interrupted=stopped)
             self.last_flush, self.flushed_rows = now, rows
-        return self.stopped
+        return stopped
 
-    def stop_only(self, rows, table, summary, state) -> bool:
-        """A monitor for a run inside the run (a torsion wing's rigid feedforward): it only
-        watches ``stop``."""
-        self.stopped = self.stop is not None and bool(self.stop())
-        return self.stopped
+
+class CheckpointMismatch(ValueError):
+    """A checkpoint whose entries do not fit the run that reads them (another scene's)."""
+
+
+@contextlib.contextmanager
+def checkpoint_entries():
+    """Around a loop's reading of its checkpoint: a missing entry or an array of another
+    shape there is a CheckpointMismatch (and not mistaken for the loop's own errors)."""
+    try:
+        yield
+    except (KeyError, ValueError) as exc:
+        raise CheckpointMismatch(str(exc)[:120]) from None
+
+
+def loop_state(table, rows: int, wall_s: float, vl, **more) -> dict:
+    """The checkpoint entries of a time loop: its first ``rows`` rows of ``table``, the wall
+    time so far (s), the lattice's state (``vl.state()``, none without a lattice) and the
+    loop's own entries ``more`` (as loop.<name>)."""
+    out = {"loop.table": table[:rows].copy(), "loop.wall_s": wall_s,
+           **{f"loop.{k}": v for k, v in more.items()}}
+    if vl is not None:
+        out.update({"vl." + k: v for k, v in vl.state().items()})
+    return out
+
+
+def restore_loop(resume: dict, table, vl) -> tuple[int, float]:
+    """Take back loop_state's rows into ``table`` and the lattice's state into ``vl``;
+    returns (rows, wall time so far in s). Inside checkpoint_entries."""
+    with checkpoint_entries():
+        rows = len(resume["loop.table"])
+        table[:rows] = resume["loop.table"]
+        if vl is not None:
+            vl.restore({k[len("vl."):]: v for k, v in resume.items() if k.startswith("vl.")})
+        return rows, float(resume["loop.wall_s"])

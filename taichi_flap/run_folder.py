@@ -127,17 +127,22 @@ class Folder:
 
     def __init__(self, path: Path, foreign: set, checkpoint: dict | None):
         self.path, self.foreign, self.checkpoint = path, foreign, checkpoint
+        self._written = None        # the manifest's text as last written
 
-    def write_manifest(self, complete: bool, name: str) -> None:
+    def write_manifest(self, complete: bool, name: str) -> list[str]:
         """The manifest: the run's files (the names a run writes, RUN_FILES) now in the
-        folder, the files of others aside."""
+        folder, the files of others aside; returns that list. Not written again when its
+        text is what this object last wrote."""
         files = [f for f in _files(self.path)
                  if _ours(f) and f not in self.foreign and f != MANIFEST]
         from . import __version__
 
-        atomic_write(self.path / MANIFEST, json_text(
-            {"program": "taichi_flap", "version": __version__, "name": name,
-             "complete": complete, "files": files}))
+        text = json_text({"program": "taichi_flap", "version": __version__, "name": name,
+                          "complete": complete, "files": files})
+        if text != self._written:
+            atomic_write(self.path / MANIFEST, text)
+            self._written = text
+        return files
 
 
 def claim(outdir, name: str, overwrite: bool = False, resume: bool = False) -> Folder:

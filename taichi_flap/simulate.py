@@ -17,6 +17,7 @@ import numpy as np
 
 from . import aero, camber, snapshots, wing
 from .errors import NumericalError
+from .monitor import loop_state, restore_loop
 from .scene import WingScene
 
 COLUMNS = ("step", "t", "CL", "CD", "CY", "Cm", "Fx", "Fy", "Fz", "Mx", "My", "Mz", "motion")
@@ -87,14 +88,11 @@ def run_wing(scene: WingScene, progress=None, recorder=None, monitor=None,
     done = first = 0
     wall_before = 0.0
     if resume is not None:
-        first = done = int(resume["loop.rows"])
-        table[:done] = resume["loop.table"]
-        wall_before = float(resume["loop.wall_s"])
-        vl.restore({k[3:]: v for k, v in resume.items() if k.startswith("vl.")})
+        done, wall_before = restore_loop(resume, table, vl)
+        first = done
     wall = lambda: wall_before + time.perf_counter() - t_wall
     partial = lambda: summarise(scene, vl, table[:done], wall(), None, False)
-    state = lambda: {"loop.rows": done, "loop.table": table[:done].copy(),
-                     "loop.wall_s": wall(), **{"vl." + k: v for k, v in vl.state().items()}}
+    state = lambda: loop_state(table, done, wall(), vl)
     for n in range(first, n_steps):
         t = n * scene.dt
         X, Xd = m.place(X_W, t)

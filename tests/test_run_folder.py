@@ -51,6 +51,7 @@ def test_a_stopped_run_keeps_valid_files_up_to_its_last_step(tmp_path):
     summary, cols, table = output.read_run(out)
     assert summary["complete"] is False and summary["interrupted"] is True
     assert summary["steps"] == 13 and cols == part.columns
+    assert set(summary["units"]) == set(cols)              # a unit for every column
     np.testing.assert_allclose(table, part.table, rtol=1e-9, atol=1e-12)
     assert (out / run_folder.CHECKPOINT).is_file()
     assert not [f for f in _files(out) if f.rsplit("/", 1)[-1].startswith(".")]
@@ -234,9 +235,10 @@ def test_an_unwritable_folder_is_found_before_anything_is_computed(tmp_path, mon
         api.run(WING, outdir=tmp_path / "ro")
 
 
-def test_every_column_has_its_unit_in_the_summary_and_the_docs():
-    """summary.json's units name every column of the time series; docs/outputs.md lists
-    each column of each CSV with the same unit (angles in rad)."""
+def test_every_column_has_its_unit_in_the_docs():
+    """docs/outputs.md lists each column of each CSV with the unit summary.json gives it
+    (angles in rad); that summary.json names every column is asserted on the runs above
+    and below (a wing's, a butterfly's)."""
     from taichi_flap import flight, simulate
 
     doc = (ROOT / "docs" / "outputs.md").read_text()
@@ -328,4 +330,5 @@ def test_quiet_is_quiet_for_a_butterfly(tmp_path):
                         str(tmp_path / "o"), "--quiet"], cwd=ROOT, capture_output=True,
                        text=True, timeout=300)
     assert r.returncode == 0 and r.stdout == "" and r.stderr == "", r.stderr
-    assert json.loads((tmp_path / "o" / "summary.json").read_text())["complete"] is True
+    summary, cols, _ = output.read_run(tmp_path / "o")
+    assert summary["complete"] is True and set(summary["units"]) == set(cols)

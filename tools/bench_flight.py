@@ -175,8 +175,8 @@ def breakdown(sc) -> tuple[dict, dict]:
         bound = ("evaluate_small", "lattice_velocity")
         targets = [t for t in targets if not (t[0] is fused and t[1] in bound)]
         targets += [(prepared.Prepared, "__call__",
-                     lambda self, *a, **k: ROLLUP_LAUNCH if "lattice_velocity" in
-                     self._kernel.__name__ else EVAL_LAUNCHES)]
+                     lambda self, *a, **k: ROLLUP_LAUNCH
+                     if self._kernel is fused.lattice_velocity else EVAL_LAUNCHES)]
     targets = [t for t in targets if hasattr(t[0], t[1])]
     saved = [(mod, name, getattr(mod, name)) for mod, name, _ in targets]
     keys = [EVAL_LAUNCHES, LAPACK, EVAL_REST, ROLLUP_LAUNCH, ROLLUP_REST, ADVANCE_REST,
