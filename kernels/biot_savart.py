@@ -139,10 +139,11 @@ def chunk_count(n_pts, n_seg):
 @ti.func
 def velocity_task(t, pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.template(),
                   seg_b: ti.template(), seg_g: ti.template(), seg_c2: ti.template(), s0, s1,
-                  n_chunk, symmetric, out: ti.template(), partial: ti.template()):
+                  n_chunk, symmetric, out: ti.template(), partial: ti.template(), p0=0):
     """Task t < n_pts * n_chunk of the sum over segments s0..s1-1 (and images): point
     i = t % n_pts, chunk c = t // n_pts. One chunk writes out[:, i] (m/s); several write their
-    sums to partial[:, t] for reduce_chunks."""
+    sums to partial[:, p0 + t] for reduce_chunks (p0: where this sum's columns start, so that
+    several sums of one loop share the scratch)."""
     per = (s1 - s0 + n_chunk - 1) // n_chunk
     i = t % n_pts
     c = t // n_pts
@@ -155,22 +156,23 @@ def velocity_task(t, pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.
         out[1, i] = sy * FOUR_PI_INV
         out[2, i] = sz * FOUR_PI_INV
     else:
-        partial[0, t] = sx
-        partial[1, t] = sy
-        partial[2, t] = sz
+        partial[0, p0 + t] = sx
+        partial[1, p0 + t] = sy
+        partial[2, p0 + t] = sz
 
 
 @ti.func
-def reduce_chunks(n_pts, n_chunk, partial: ti.template(), out: ti.template()):
-    """out[:, i] = the chunk sums of point i, added in chunk order (bit-for-bit repeatable),
-    times 1/(4 pi); nothing with one chunk. A loop to be called at a kernel's top level."""
+def reduce_chunks(n_pts, n_chunk, partial: ti.template(), out: ti.template(), p0=0):
+    """out[:, i] = the chunk sums of point i (from column p0 of partial), added in chunk
+    order (bit-for-bit repeatable), times 1/(4 pi); nothing with one chunk. A loop to be
+    called at a kernel's top level."""
     if n_chunk > 1:
         ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
         for i in range(n_pts):
             for k in ti.static(range(3)):
                 acc = 0.0
                 for c in range(n_chunk):
-                    acc += partial[k, c * n_pts + i]
+                    acc += partial[k, p0 + c * n_pts + i]
                 out[k, i] = acc * FOUR_PI_INV
 
 

@@ -41,7 +41,9 @@ def _before_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(),
                   wake_lines: ti.template(), wake_gamma: ti.template(), line_c2: ti.template(),
                   n_rows, seg_a: ti.template(), seg_b: ti.template(), seg_g: ti.template(),
                   seg_c2: ti.template(), W: ti.template(), u: ti.template(),
-                  partial: ti.template(), A: ti.template(), rhs: ti.template()):
+                  partial: ti.template(), A: ti.template(), rhs: ti.template(), far_mode,
+                  far_w, n_near, next0, next1, far_cur: ti.template(), far_prev: ti.template(),
+                  far_out: ti.template(), far_next: ti.template()):
     """The loops of before_solve, to be called at a kernel's top level."""
     nc = X.shape[1] - 1
     ns = X.shape[2] - 1
@@ -53,21 +55,60 @@ def _before_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(),
     shed_line_loop(ring, ring_d, v_inf, u_te, travel, shed_line)
     segment_loops(ring, gamma_prev, shed_line, wake_lines, wake_gamma, line_c2, 0, nc + 1, 0,
                   seg_a, seg_b, seg_g, seg_c2)
+    # the wake as three sub-lattices (kernels/lattice.py; superposed, they are the whole
+    # wake): the near rows [0, n_near), the far rows [n_near, n_rows) when far_mode sums
+    # them, the next far set's rows [next0, next1) when far_mode is 2 (empty otherwise)
+    far1 = n_rows if far_mode > 0 else n_near
+    nxt1 = next1 if far_mode > 1 else next0
+    n_near_seg = rows_segment_count(n_near, ns)
+    n_far_seg = rows_segment_count(far1 - n_near, ns)
+    n_next_seg = rows_segment_count(nxt1 - next0, ns)
+    q_far = n_block + n_near_seg
+    q_next = q_far + n_far_seg
     segment_loops(ring, gamma_prev, shed_line, wake_lines, wake_gamma, line_c2, nc + 1,
-                  nc + 1 + n_rows, n_block, seg_a, seg_b, seg_g, seg_c2)
-    n_wake = rows_segment_count(n_rows, ns)
+                  nc + 1 + n_near, n_block, seg_a, seg_b, seg_g, seg_c2)
+    segment_loops(ring, gamma_prev, shed_line, wake_lines, wake_gamma, line_c2,
+                  nc + 1 + n_near, nc + 1 + far1, q_far, seg_a, seg_b, seg_g, seg_c2)
+    segment_loops(ring, gamma_prev, shed_line, wake_lines, wake_gamma, line_c2, nc + 1 + next0,
+                  nc + 1 + nxt1, q_next, seg_a, seg_b, seg_g, seg_c2)
     n_all = pts.shape[1]
-    n_chunk = chunk_count(n_all, n_wake)
-    n_vel = n_all * n_chunk
-    # the one parallel loop: the wake's velocity sums at every point, then the rows of W
+    c_near = chunk_count(n_all, n_near_seg)
+    c_far = chunk_count(n_all, n_far_seg)
+    c_next = chunk_count(n_all, n_next_seg)
+    t_near = n_all * c_near
+    t_far = n_all * c_far if far_mode > 0 else 0
+    t_next = n_all * c_next if far_mode > 1 else 0
+    n_vel = t_near + t_far + t_next
+    # the one parallel loop: the wake's velocity sums at every point (each sum's chunks in
+    # columns of partial of its own), then the rows of W
     for t in range(n_vel + npan):
-        if t < n_vel:
-            velocity_task(t, pts, pt_c2, n_all, seg_a, seg_b, seg_g, seg_c2, n_block,
-                          n_block + n_wake, n_chunk, symmetric, u, partial)
+        if t < t_near:
+            velocity_task(t, pts, pt_c2, n_all, seg_a, seg_b, seg_g, seg_c2, n_block, q_far,
+                          c_near, symmetric, u, partial, 0)
+        elif t < t_near + t_far:
+            velocity_task(t - t_near, pts, pt_c2, n_all, seg_a, seg_b, seg_g, seg_c2, q_far,
+                          q_next, c_far, symmetric, far_out, partial, t_near)
+        elif t < n_vel:
+            velocity_task(t - t_near - t_far, pts, pt_c2, n_all, seg_a, seg_b, seg_g, seg_c2,
+                          q_next, q_next + n_next_seg, c_next, symmetric, far_next, partial,
+                          t_near + t_far)
         else:
             influence_row(t - n_vel, seg_a, seg_b, seg_c2, pts, normal, n_block, symmetric, W)
-    reduce_chunks(n_all, n_chunk, partial, u)
+    reduce_chunks(n_all, c_near, partial, u, 0)
+    if far_mode > 0:
+        reduce_chunks(n_all, c_far, partial, far_out, t_near)
+    if far_mode > 1:
+        reduce_chunks(n_all, c_next, partial, far_next, t_near + t_far)
     assemble_loop(nc, ns, W, A)
+    # the far rows' velocity: just summed, or extrapolated from the last two sums (the
+    # multi-rate wake sum of taichi_flap/aero.py)
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
+    for i in range(n_all):
+        for k in ti.static(range(3)):
+            if far_mode > 0:
+                u[k, i] += far_out[k, i]
+            else:
+                u[k, i] += far_cur[k, i] + far_w * (far_cur[k, i] - far_prev[k, i])
     ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for i in range(npan):
         acc = 0.0
@@ -83,7 +124,9 @@ def before_solve(
     ring: F64_3, ring_d: F64_3, shed_line: F64_2, pts: F64_2, pts_d: F64_2, pt_c2: F64_1,
     normal: F64_2, area: F64_1, gamma_prev: F64_1, wake_lines: F64_3, wake_gamma: F64_2,
     line_c2: F64_1, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1,
-    W: F64_2, u: F64_2, partial: F64_2, A: F64_2, rhs: F64_1,
+    W: F64_2, u: F64_2, partial: F64_2, A: F64_2, rhs: F64_1, far_mode: ti.i32, far_w: ti.f64,
+    n_near: ti.i32, next0: ti.i32, next1: ti.i32, far_cur: F64_2, far_prev: F64_2,
+    far_out: F64_2, far_next: F64_2,
 ):
     """Everything an evaluation needs before its solve.
 
@@ -98,11 +141,20 @@ def before_solve(
     (3, npan + nmid) at all the points (their own cores pt_c2: zeros); the
     influence matrix A (npan, npan) with its scratch W; and the right-hand side
     rhs (npan,) = -(v_inf - v_colloc + u) . n (no normal flow through the wing).
+
+    The wake's velocity u is that of its near rows [0, n_near) (wake_gamma's numbering,
+    0 the newest), summed here, plus that of its far rows [n_near, n_rows): with far_mode
+    1 or 2 summed here as well and written to far_out (3, npan + nmid), with far_mode 0
+    extrapolated from the two last sums far_cur, far_prev as far_cur + far_w (far_cur -
+    far_prev) (the multi-rate sum of taichi_flap/aero.py). far_mode 2 also writes the
+    velocity of rows [next0, next1) to far_next (the far rows after the next shedding). The
+    segment table then holds the wing block, the near rows, the far rows, the next ones.
     """
     _before_loops(X, Xd, s_frac, cz_ring, cz_pan, lift, v_inf, u_te, travel, symmetric, ring,
                   ring_d, shed_line, pts, pts_d, pt_c2, normal, area, gamma_prev, wake_lines,
                   wake_gamma, line_c2, n_rows, seg_a, seg_b, seg_g, seg_c2, W, u, partial, A,
-                  rhs)
+                  rhs, far_mode, far_w, n_near, next0, next1, far_cur, far_prev, far_out,
+                  far_next)
 
 
 @ti.func
@@ -205,15 +257,19 @@ def evaluate_small(
     line_c2: F64_1, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1,
     W: F64_2, u: F64_2, partial: F64_2, A: F64_2, rhs: F64_1, lu: F64_2, gamma: F64_1,
     status: I32_1, rho: ti.f64, dt: ti.f64, normal_only: ti.i32, force: F64_2, moment: F64_2,
+    far_mode: ti.i32, far_w: ti.f64, n_near: ti.i32, next0: ti.i32, next1: ti.i32,
+    far_cur: F64_2, far_prev: F64_2, far_out: F64_2, far_next: F64_2,
 ):
     """A whole evaluation in one launch, for a small wing: before_solve, the dense solve
     (_solve_loop, in one thread: gamma (npan,) and status), then after_solve's loads (the
-    wing's own sum at its midpoints in one thread). What a launch costs in arguments (a
-    dozen microseconds an array) is that of the two launches and the LAPACK call it replaces."""
+    wing's own sum at its midpoints in one thread), the wake's near and far rows as
+    before_solve says. What a launch costs in arguments (a dozen microseconds an array) is
+    that of the two launches and the LAPACK call it replaces."""
     _before_loops(X, Xd, s_frac, cz_ring, cz_pan, lift, v_inf, u_te, travel, symmetric, ring,
                   ring_d, shed_line, pts, pts_d, pt_c2, normal, area, gamma_prev, wake_lines,
                   wake_gamma, line_c2, n_rows, seg_a, seg_b, seg_g, seg_c2, W, u, partial, A,
-                  rhs)
+                  rhs, far_mode, far_w, n_near, next0, next1, far_cur, far_prev, far_out,
+                  far_next)
     _solve_loop(A, rhs, lu, gamma, status)
     _after_loops(X, lift, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, normal_only, pts,
                  pts_d, normal, area, seg_a, seg_b, seg_g, seg_c2, u, force, moment, False)

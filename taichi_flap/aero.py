@@ -61,6 +61,19 @@ its opening angle 0.3 (tests/test_treecode.py); the wake's velocity at the wing'
 direct sum. With "auto" a growing wake changes method when it crosses the size, a change of
 the roll-up's velocity of the order of the tree's error.
 
+The wake's velocity at the wing's own points (collocation points and midpoints) is most of an
+evaluation's work. With ``far_every`` k > 1 it is a multi-rate sum: the newest ``near_rows``
+shed rows and the nascent row (which move with the wing or pass close to it) are summed every
+step; the older, far rows at the evaluations of steps 1, 1 + k, 1 + 2k, ... (k divides
+shed_every, so a shedding always closes an interval), and in between extrapolated linearly in
+the step from the last two sums, u(e) = u_r + ((e - e_r) / k) (u_r - u_(r-1)): second order
+in k (tests/test_aero.py). At a shedding the newest near row becomes far and the oldest row
+may go, so the last sum before a shedding also sums the rows that will be far after it, at
+their positions then, as the earlier point of the next interval's line. A summing
+evaluation returns its sums in its AeroLoads and ``advance`` commits them, so ``evaluate``
+still changes no state. k = 1 sums the whole wake every step, bit for bit as without the
+split.
+
 Cores (kernels/biot_savart.py, Rosenhead-Moore): the wing's own segments (the bound lattice)
 have the core ``bound_core``, a numerical parameter to keep well below the panels (the
 regularisation changes an influence at distance rho by about (r / rho)^2); a shed line has
@@ -140,6 +153,8 @@ class AeroConfig:
     normal_loads: bool = False    # the normal load model (kernels/loads.py)
     wake_method: str = "auto"     # the roll-up's sum: WAKE_METHODS (module docstring)
     tree_theta: float = treecode.THETA   # the treecode's opening angle
+    far_every: int = 1            # steps between sums of the far wake at the wing (1: every step)
+    near_rows: int = 8            # shed rows summed at the wing every step (module docstring)
 
 
 @dataclass(frozen=True)
@@ -152,6 +167,10 @@ class AeroLoads:
     half included when symmetric (moment about the origin). ring: (3, nc+1, ns+1) the ring
     vertices of the evaluated geometry, shed_line: (3, ns+1) the end of its nascent row and
     line_c2: the cores squared of all its vertex lines (m^2) (needed to commit it).
+    far_wake, far_wake_next: (3, npan + nmid) the far wake's velocity (m/s) at the
+    collocation points and midpoints summed by this evaluation, and that of the far rows
+    after the next shedding; None where the evaluation extrapolated it or did not split the
+    wake (the multi-rate sum of the module docstring; committed by ``advance``).
     """
 
     gamma: np.ndarray
@@ -162,6 +181,8 @@ class AeroLoads:
     ring: np.ndarray
     shed_line: np.ndarray
     line_c2: np.ndarray
+    far_wake: np.ndarray | None = None
+    far_wake_next: np.ndarray | None = None
 
     def moment_about(self, point) -> np.ndarray:
         """Total moment (3,) about ``point`` (3,) in the aero frame, N m."""
@@ -182,6 +203,11 @@ class VortexLattice:
             raise ValueError(f"wake_method must be one of {WAKE_METHODS}, got {cfg.wake_method!r}")
         if not 0.0 <= cfg.tree_theta < 1.0:
             raise ValueError(f"tree_theta must be in [0, 1), got {cfg.tree_theta!r}")
+        if cfg.far_every < 1 or cfg.shed_every % cfg.far_every:
+            raise ValueError(f"far_every ({cfg.far_every}) must divide shed_every "
+                             f"({cfg.shed_every})")
+        if cfg.near_rows < 1:
+            raise ValueError(f"near_rows must be at least 1, got {cfg.near_rows!r}")
         self.cfg = cfg
         self.rollup_every = rollup
         self.tree: treecode.SegmentTree | None = None     # made on the first tree sum
@@ -204,7 +230,9 @@ class VortexLattice:
         # table holds the wing block, then the wake.
         nmid = nc * ns + nc * (ns + 1)
         self.n_block = lattice.wing_block_count(nc, ns)
-        nseg = self.n_block + lattice.segment_count(cap, ns)
+        # the wing block, then the wake's near and far rows (one line twice) and the next far
+        # rows (kernels/fused.py)
+        nseg = self.n_block + 2 * lattice.segment_count(cap, ns) + ns
         self.s_frac = _taichi(np.ascontiguousarray(sfrac))
         self.v_inf_k = _taichi(self.v_inf)
         self.ring_d = _taichi((3, nc + 1, ns + 1))
@@ -224,7 +252,8 @@ class VortexLattice:
         self.seg_b = _taichi((3, nseg))
         self.seg_g = _taichi((nseg,))
         self.seg_c2 = _taichi((nseg,))
-        self.partial = _taichi(biot_savart.SCRATCH_SHAPE)
+        # the chunk sums of up to three sums at once (the wake's near, far and next rows)
+        self.partial = _taichi((3, 3 * biot_savart.SCRATCH_SHAPE[1]))
         # exchanged with NumPy: the linear system, and the wake (shifted at each shedding)
         self.A = np.zeros((npan, npan))
         self.rhs = np.zeros(npan)
@@ -255,6 +284,12 @@ class VortexLattice:
         self.fresh_rows = 0     # lines released since the last roll-up (no velocity history)
         self.last_rollup = 0    # the committed step of the last roll-up evaluation
         self.gamma_prev = np.zeros(npan)
+        # the far wake's velocity at the wing's points at the last two sums, and that of the
+        # far rows after the next shedding (far_shed: a shedding since the last sum)
+        self.far_cur = np.zeros((3, npan + nmid))
+        self.far_prev = np.zeros((3, npan + nmid))
+        self.far_next = np.zeros((3, npan + nmid))
+        self.far_shed = False
         self.steps = 0          # committed steps
         self.last: AeroLoads | None = None
 
@@ -354,6 +389,7 @@ class VortexLattice:
         # midpoints, influence matrix and right-hand side: one launch (with the solve and the
         # loads for a small wing)
         t = self.steps * self.cfg.dt
+        mode, w, n_near, next0, next1 = self._far_plan()
         if self.one_launch:
             small = self._small or self._bind_small()
             np.copyto(small.X, X)
@@ -367,7 +403,8 @@ class VortexLattice:
             small.cambered = camber is not None
             np.copyto(small.u_te, self._te_velocity())
             np.copyto(small.line_c2, line_c2)
-            small.launch(travel=travel, n_rows=self.n_rows)
+            small.launch(travel=travel, n_rows=self.n_rows, far_mode=mode, far_w=w,
+                         n_near=n_near, next0=next0, next1=next1)
             status = int(self.status[0])
             if status == 1:
                 raise NumericalError(self.steps, t,
@@ -375,18 +412,22 @@ class VortexLattice:
             if status == 2:
                 raise NumericalError(self.steps, t, "singular influence matrix (a zero pivot)")
             return self._totals(small.gamma.copy(), small.force.copy(), small.moment.copy(),
-                                small.ring.copy(), small.shed_line.copy(), line_c2, t)
+                                small.ring.copy(), small.shed_line.copy(), line_c2, t,
+                                *self._far_result(mode, small.far_out, small.far_next))
         ring = np.empty((3, nc + 1, ns + 1))
         shed_line = np.empty((3, ns + 1))
         fp = np.empty((3, npan))
         mp = np.empty((3, npan))
+        far_out = np.empty_like(self.far_cur)
+        far_next = np.empty_like(self.far_cur)
         fused.before_solve(X, Xd, self.s_frac, cz_ring, cz_pan, self.lift, self.v_inf_k,
                            self._te_velocity(), travel, self.sym, ring,
                            self.ring_d, shed_line, self.pts, self.pts_d, self.pts_c2,
                            self.normal, self.area, self.gamma_prev, self.wake_lines,
                            self.wake_gamma, line_c2, self.n_rows, self.seg_a, self.seg_b,
                            self.seg_g, self.seg_c2, self.W, self.u, self.partial, self.A,
-                           self.rhs)
+                           self.rhs, mode, w, n_near, next0, next1, self.far_cur,
+                           self.far_prev, far_out, far_next)
         if not (np.isfinite(self.A).all() and np.isfinite(self.rhs).all()):
             raise NumericalError(self.steps, t, "non-finite influence matrix or right-hand side")
         try:
@@ -398,7 +439,32 @@ class VortexLattice:
                           self.cfg.rho, self.cfg.dt, self.normal_loads, self.pts, self.pts_d, self.normal,
                           self.area, self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.u,
                           fp, mp, self.parallel_self_sum)
-        return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t)
+        return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t,
+                            *self._far_result(mode, far_out, far_next))
+
+    def _far_plan(self) -> tuple[int, float, int, int, int]:
+        """How the evaluation of the step after the last committed one sums the far wake
+        (module docstring): (far_mode, far_w, n_near, next0, next1) of
+        kernels/fused.before_solve. A sum at the evaluations of step 1 and every far_every
+        steps after it (the steps before a shedding close each interval), extrapolated
+        in between; with far_every 1 the whole wake summed every step."""
+        k, n = self.cfg.far_every, self.n_rows
+        if k == 1:
+            return 1, 0.0, n, 0, 0
+        e, shed, m = self.steps, self.cfg.shed_every, self.cfg.near_rows
+        phase = (e - 1) % k
+        if phase:
+            return 0, phase / k, min(m, n), 0, 0
+        # the last sum before a shedding also takes the rows that will be far after it: the
+        # newest near row moves to the far ones, the oldest row goes at the capacity
+        last = (e - 1) % shed == shed - k
+        return (2 if last else 1), 0.0, min(m, n), m - 1, max(min(n, self.cap - 1), m - 1)
+
+    def _far_result(self, mode: int, far_out, far_next) -> tuple:
+        """(far_wake, far_wake_next) of an AeroLoads: copies of what the evaluation summed."""
+        if mode == 0 or self.cfg.far_every == 1:
+            return None, None
+        return far_out.copy(), (far_next.copy() if mode == 2 else None)
 
     def _bind_small(self) -> SimpleNamespace:
         """The one-launch evaluation (fused.evaluate_small) bound to arrays of its own: the
@@ -413,18 +479,22 @@ class VortexLattice:
                             cambered=False, u_te=np.zeros((3, ns + 1)),
                             line_c2=np.zeros_like(self.line_c2), ring=np.zeros(grid),
                             shed_line=np.zeros((3, ns + 1)), gamma=np.zeros(npan),
-                            force=np.zeros((3, npan)), moment=np.zeros((3, npan)))
+                            force=np.zeros((3, npan)), moment=np.zeros((3, npan)),
+                            far_out=np.zeros_like(self.far_cur),
+                            far_next=np.zeros_like(self.far_cur))
         b.launch = prepared.Prepared(
             fused.evaluate_small, b.X, b.Xd, self.s_frac, b.cz_ring, b.cz_pan, self.lift,
             self.v_inf_k, b.u_te, 0.0, self.sym, b.ring, self.ring_d, b.shed_line, self.pts,
             self.pts_d, self.pts_c2, self.normal, self.area, self.gamma_prev, self.wake_lines,
             self.wake_gamma, b.line_c2, 0, self.seg_a, self.seg_b, self.seg_g, self.seg_c2,
             self.W, self.u, self.partial, self.A, self.rhs, self.lu, b.gamma, self.status,
-            self.cfg.rho, self.cfg.dt, self.normal_loads, b.force, b.moment)
+            self.cfg.rho, self.cfg.dt, self.normal_loads, b.force, b.moment, 0, 0.0, 0, 0, 0,
+            self.far_cur, self.far_prev, b.far_out, b.far_next)
         self._small = b
         return b
 
-    def _totals(self, gamma, fp, mp, ring, shed_line, line_c2, t) -> AeroLoads:
+    def _totals(self, gamma, fp, mp, ring, shed_line, line_c2, t, far_wake=None,
+                far_wake_next=None) -> AeroLoads:
         """The evaluation's AeroLoads from its circulation and per-panel loads (the mirror
         half added when symmetric); NumericalError on a non-finite result."""
         force = fp.sum(axis=1)
@@ -436,7 +506,8 @@ class VortexLattice:
         if not (np.isfinite(gamma).all() and np.isfinite(force).all()
                 and np.isfinite(moment).all()):
             raise NumericalError(self.steps, t, "non-finite circulation or load")
-        return AeroLoads(gamma, fp, mp, force, moment, ring, shed_line, line_c2)
+        return AeroLoads(gamma, fp, mp, force, moment, ring, shed_line, line_c2, far_wake,
+                         far_wake_next)
 
     def advance(self, result: AeroLoads) -> None:
         """Commit an evaluated step: circulation history, shedding, roll-up, convection."""
@@ -447,7 +518,16 @@ class VortexLattice:
         self.steps += 1
         self.last = result
         flat = self.wake_lines.reshape(3, -1)
+        if result.far_wake is not None:
+            # the far wake's sums (module docstring): after a shedding the previous one is
+            # that of the rows now far, taken with the one before
+            np.copyto(self.far_prev, self.far_next if self.far_shed else self.far_cur)
+            np.copyto(self.far_cur, result.far_wake)
+            self.far_shed = False
+            if result.far_wake_next is not None:
+                np.copyto(self.far_next, result.far_wake_next)
         if n_step % cfg.shed_every == 0:
+            self.far_shed = True
             self._shed(result, tau)
         npts = self.n_rows * (ns + 1)
         if cfg.free_wake and n_step % self.rollup_every == 0:
@@ -548,8 +628,10 @@ class VortexLattice:
 
     # ------------------------------------------------------------------ checkpoints
     _STATE_ARRAYS = ("wake_lines", "wake_gamma", "wake_age", "u_wake", "u_wake_prev",
-                     "u_moved", "gamma_prev")
-    _STATE_INTS = ("n_rows", "moved_rows", "moved_shed", "fresh_rows", "last_rollup", "steps")
+                     "u_moved", "gamma_prev", "far_cur", "far_prev", "far_next")
+    _STATE_INTS = ("n_rows", "moved_rows", "moved_shed", "fresh_rows", "last_rollup", "steps",
+                   "far_shed")
+    _STATE_BOOLS = ("moved_shed", "far_shed")
 
     def state(self) -> dict:
         """Everything a committed step leaves for the next (wake, its velocity history, the
@@ -561,7 +643,8 @@ class VortexLattice:
         out.update({k: np.array(int(getattr(self, k))) for k in self._STATE_INTS})
         if self.last is not None:
             out.update({f"last.{f.name}": np.array(getattr(self.last, f.name))
-                        for f in dataclasses.fields(AeroLoads)})
+                        for f in dataclasses.fields(AeroLoads)
+                        if getattr(self.last, f.name) is not None})
         return out
 
     def restore(self, state: dict) -> None:
@@ -575,9 +658,10 @@ class VortexLattice:
             np.copyto(getattr(self, k), a)
         for k in self._STATE_INTS:
             v = int(state[k])
-            setattr(self, k, bool(v) if k == "moved_shed" else v)
+            setattr(self, k, bool(v) if k in self._STATE_BOOLS else v)
         self.last = (AeroLoads(**{f.name: np.array(state[f"last.{f.name}"])
-                                  for f in dataclasses.fields(AeroLoads)})
+                                  for f in dataclasses.fields(AeroLoads)
+                                  if f"last.{f.name}" in state})
                      if "last.gamma" in state else None)
 
     # ------------------------------------------------------------------ queries

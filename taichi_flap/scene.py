@@ -55,6 +55,7 @@ class WingScene:
 # kernels/treecode.THETA, repeated here because scenes know nothing of Taichi (a test ties them)
 WAKE_METHODS = ("auto", "direct", "tree")
 TREE_THETA = 0.3
+NEAR_ROWS = 8     # shed rows summed at the wing every step (docs/scenes.md, wake.near_rows)
 
 
 @dataclass(frozen=True)
@@ -65,6 +66,9 @@ class VortexModel:
     (aero.SQUIRE_ALPHA), 0 for a fixed core; growth names it ("none" | "squire").
     bound_core: the core of the wing's own lattice, m. rollup_every: steps between the
     wake's roll-up evaluations. loads: "kutta_joukowski" | "normal" (kernels/loads.py).
+    far_every: steps between sums of the far wake's velocity at the wing, extrapolated in
+    between (1: the whole wake summed every step); near_rows: the newest shed rows summed
+    every step (taichi_flap/aero.py's multi-rate wake sum).
     """
 
     growth: str
@@ -75,27 +79,33 @@ class VortexModel:
     loads: str
     method: str = "auto"          # the roll-up's sum: WAKE_METHODS
     tree_theta: float = TREE_THETA    # the treecode's opening angle
+    far_every: int = 1
+    near_rows: int = NEAR_ROWS
 
     def summary(self) -> dict:
         return {"core_growth": self.growth, "squire_delta": self.squire_delta,
                 "core_growth_m2_per_s": self.core_growth, "bound_core": self.bound_core,
                 "rollup_every": self.rollup_every, "loads": self.loads,
-                "wake_method": self.method, "tree_theta": self.tree_theta}
+                "wake_method": self.method, "tree_theta": self.tree_theta,
+                "far_every": self.far_every, "near_rows": self.near_rows}
 
     def aero_options(self) -> dict:
         """The aero.AeroConfig keywords of this model."""
         return dict(bound_core=self.bound_core, core_growth=self.core_growth,
                     rollup_every=self.rollup_every, normal_loads=self.loads == "normal",
-                    wake_method=self.method, tree_theta=self.tree_theta)
+                    wake_method=self.method, tree_theta=self.tree_theta,
+                    far_every=self.far_every, near_rows=self.near_rows)
 
 
 LOAD_MODELS = ("kutta_joukowski", "normal")
 
 
 def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, chord: float,
-                  shed_every: int, rollup_every, loads_default: str) -> VortexModel:
+                  shed_every: int, rollup_every, loads_default: str,
+                  far_every: int = 1) -> VortexModel:
     """The keys shared by both models: wing.core_radius, wake.core_growth, wake.squire_delta,
-    the top-level loads; rollup_every as the caller read it (None: at each shedding)."""
+    wake.near_rows, the top-level loads; rollup_every and far_every as the caller read them
+    (rollup_every None: at each shedding)."""
     from .aero import SQUIRE_ALPHA
 
     growth = r.choice(wk, "wake.core_growth", ("none", "squire"), default="none")
@@ -107,8 +117,9 @@ def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, c
     rollup = shed_every if rollup_every is None else rollup_every
     method = r.choice(wk, "wake.method", WAKE_METHODS, default="auto")
     theta = r.num(wk, "wake.tree_theta", default=TREE_THETA, lo=0.0, hi=0.9)
+    near = r.num(wk, "wake.near_rows", default=NEAR_ROWS, lo=1, integer=True)
     return VortexModel(growth, 4.0 * SQUIRE_ALPHA * delta * nu if growth == "squire" else 0.0,
-                       delta, bound, rollup, loads, method, theta)
+                       delta, bound, rollup, loads, method, theta, far_every, near)
 
 
 class _Reader:
@@ -631,7 +642,7 @@ def _parse_butterfly(data: dict, r: _Reader):
         r.fail("time", f"expected at most {MAX_STEPS} steps in all")
     wk = r.section(data, "wake", {"shed_per_period", "periods", "core_radius", "shed_offset",
                                   "core_growth", "squire_delta", "rollups_per_period",
-                                  "method", "tree_theta"},
+                                  "method", "tree_theta", "far_sums_per_period", "near_rows"},
                    required=False)
     shed = r.num(wk, "wake.shed_per_period", default=BUTTERFLY_SHED_PER_PERIOD, lo=1,
                  integer=True)
@@ -653,8 +664,13 @@ def _parse_butterfly(data: dict, r: _Reader):
     offset = r.num(wk, "wake.shed_offset", default=0.25, lo=0.0, lo_open=True, hi=1.0)
     if "core_growth" not in wk:
         wk = {**wk, "core_growth": BUTTERFLY_CORE_GROWTH}
+    far_sums = r.num(wk, "wake.far_sums_per_period", default=rollups, lo=1, integer=True)
+    if far_sums % shed or spp % far_sums:
+        r.fail("wake.far_sums_per_period", f"expected a multiple of wake.shed_per_period "
+                                           f"({shed}) that divides time.steps_per_period "
+                                           f"({spp}), got {far_sums}")
     vortex = _vortex_model(r, data, w, wk, nu, pf.mean_chord, spp // shed, spp // rollups,
-                           BUTTERFLY_LOADS)
+                           BUTTERFLY_LOADS, spp // far_sums)
     sc = ButterflyScene(
         name=name, file=r.file, mode=mode, model=model, planform=pf, nc=nc, ns=ns,
         spacing=spacing, density=rho, speed=speed, viscosity=nu, joints=joints, period=period,

@@ -1,5 +1,7 @@
 """The solver state (taichi_flap/aero.py): boundary condition, Kelvin's theorem, symmetry,
 the evaluate/advance contract, wake capacity and numerical failures."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -242,3 +244,73 @@ def test_far_field_of_the_wing_decays():
     v1 = np.linalg.norm(vl.induced_velocity(p1))
     v2 = np.linalg.norm(vl.induced_velocity(p2))
     assert v2 < v1 / 4 * 1.2
+
+
+def multi_rate(vl, far_every, near_rows=1):
+    """A fresh lattice of vl's configuration whose far wake is summed every far_every steps
+    (the multi-rate sum of taichi_flap/aero.py)."""
+    return aero.VortexLattice(dataclasses.replace(vl.cfg, far_every=far_every,
+                                                  near_rows=near_rows))
+
+
+FAR = {"time": {"dt": 0.005, "duration": 0.8}, "wake": {"free": True, "shed_every": 8}}
+
+
+def test_far_wake_summed_in_parts_is_the_whole_wake():
+    """The far rows are a sub-lattice of their own: at every step where a multi-rate lattice
+    sums them (steps 1, 5, 9, ... for far_every 4) its loads are those of a lattice that
+    sums the whole wake on the same state, to round-off, through 20 sheddings and a wake
+    held to 5 rows (the oldest dropped); and a checkpoint continues it bit for bit."""
+    sc, vl, X_W = make(**{**FAR, "wake": {**FAR["wake"], "rows": 5}})
+    part, whole = multi_rate(vl, 4), multi_rate(vl, 1)
+    checked = 0
+    for n in range(sc.steps):
+        X, Xd = sc.motion.place(X_W, n * sc.dt)
+        if n == 60:
+            copy = multi_rate(vl, 4)
+            copy.restore(part.state())
+        res = part.evaluate(X, Xd)
+        assert (res.far_wake is not None) == ((n - 1) % 4 == 0)
+        if res.far_wake is not None and part.n_rows > 1:
+            whole.restore(part.state())
+            ref = whole.evaluate(X, Xd)
+            np.testing.assert_allclose(res.force_panel, ref.force_panel, rtol=0,
+                                       atol=1e-12 * np.abs(ref.force_panel).max())
+            checked += 1
+        if n >= 60:
+            again = copy.evaluate(X, Xd)
+            np.testing.assert_array_equal(again.force_panel, res.force_panel)
+            copy.advance(again)
+        part.advance(res)
+    assert checked >= 30 and part.n_rows == 5
+
+
+def test_far_wake_extrapolation_is_second_order_in_its_interval():
+    """Between its sums the far wake's velocity is extrapolated linearly in time, so the
+    change of the loads against the whole wake summed every step falls as the square of the
+    interval: 4 times for each halving (measured: 7.7 and 4.2 from 8 to 4 to 2 steps, with
+    relative errors 6e-2, 1.5e-2, 1.9e-3). A shedding that took the previous sum of the old
+    far rows (not of the rows far after it) makes it first order (ratios 1.6 and 1.0)."""
+    sc, vl, X_W = make(**FAR)
+
+    def forces(far_every):
+        lat = multi_rate(vl, far_every, near_rows=2)
+        out = []
+        for n in range(sc.steps):
+            res = lat.evaluate(*sc.motion.place(X_W, n * sc.dt))
+            out.append(res.force)
+            lat.advance(res)
+        return np.array(out)
+
+    ref = forces(1)
+    err = [np.abs(forces(k) - ref).max() / np.abs(ref).max() for k in (8, 4, 2)]
+    assert err[0] < 0.1
+    assert err[0] / err[1] > 3.0 and err[1] / err[2] > 3.0, err
+
+
+def test_far_every_must_divide_the_shedding_interval():
+    _, vl, _ = make(**FAR)
+    with pytest.raises(ValueError, match="far_every"):
+        multi_rate(vl, 3)
+    with pytest.raises(ValueError, match="near_rows"):
+        multi_rate(vl, 4, near_rows=0)

@@ -126,6 +126,8 @@ def test_tethered_in_vacuum_reads_pure_inertia_with_zero_mean():
     ({"body": {"wing_mass": -1.0e-5}}, "body.wing_mass"),
     ({"kinematics": {"period": 0.0}}, "kinematics.period"),
     ({"wake": {"shed_per_period": 30}}, "wake.shed_per_period"),
+    ({"wake": {"far_sums_per_period": 30}}, "wake.far_sums_per_period"),
+    ({"wake": {"near_rows": 0}}, "wake.near_rows"),
 ])
 def test_scene_errors(tmp_path, capsys, change, key):
     d = yaml.safe_load((SCENES / "tethered.yaml").read_text())
@@ -214,3 +216,27 @@ def test_free_flight_in_vacuum_puts_the_centre_of_mass_on_a_parabola():
     expect = np.array([c0[0] + v0[0] * T, c0[2] + v0[1] * T - 0.5 * sc.model.g * T * T])
     np.testing.assert_allclose(c1[[0, 2]], expect, atol=1e-5)
     assert abs(c1[2] - c0[2]) > 0.01                          # it did fall
+
+
+def test_multi_rate_far_wake_moves_the_tethered_loads_little():
+    """The far wake summed at the wing every fifth step and extrapolated in between (the
+    scenes' default at 1000 steps a period; here 500 and 100 sums a period) against the
+    whole wake summed every step: over a tethered period after one of warm-up, lift, drag
+    and pitching moment move by less than 3e-3 of their peaks and their means by less than
+    1e-4 of the mean magnitude (measured: 0.7e-3, 1.9e-3, 0.9e-3 and 2e-5, 3e-5, 1.5e-5; at
+    1000 steps a period after two of warm-up 0.4e-3, 1.0e-3, 0.5e-3 and 5e-6; with 2 near
+    rows rather than 8 the peaks move by 3-9 %)."""
+    tables = []
+    for sums in (500, 100):
+        sc = scene.load(SCENES / "tethered.yaml", {
+            "time": {"steps_per_period": 500, "periods": 1, "warmup_periods": 1},
+            "wake": {"far_sums_per_period": sums}})
+        assert sc.vortex.far_every == 500 // sums and sc.vortex.near_rows == 8
+        r = flight.run(sc)
+        assert r.error is None
+        tables.append(r.table)
+        cols = list(r.columns)
+    for name in ("L", "D", "M"):
+        whole, multi = (t[:, cols.index(name)] for t in tables)
+        assert np.abs(multi - whole).max() < 3e-3 * np.abs(whole).max(), name
+        assert abs(multi.mean() - whole.mean()) < 1e-4 * np.abs(whole).mean(), name
