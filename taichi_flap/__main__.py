@@ -1,6 +1,14 @@
+import os
 import sys
 
-from .cli import main
+from . import cli
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = cli.main()
+    if cli.SKIP_TEARDOWN:
+        # after a failed Vulkan start Taichi's own teardown at exit may crash (seen once in CI:
+        # SIGSEGV after the error line); everything is written by now
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)

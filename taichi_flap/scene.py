@@ -55,7 +55,9 @@ class WingScene:
 # kernels/treecode.THETA, repeated here because scenes know nothing of Taichi (a test ties them)
 WAKE_METHODS = ("auto", "direct", "tree")
 TREE_THETA = 0.3
-NEAR_ROWS = 8     # shed rows summed at the wing every step (docs/scenes.md, wake.near_rows)
+# the butterfly's wake summed at the wing every step: the rows shed over the last 0.4 T
+# (8 of the default 20 a period; docs/scenes.md, wake.near_periods)
+NEAR_PERIODS = 0.4
 
 
 @dataclass(frozen=True)
@@ -80,7 +82,7 @@ class VortexModel:
     method: str = "auto"          # the roll-up's sum: WAKE_METHODS
     tree_theta: float = TREE_THETA    # the treecode's opening angle
     far_every: int = 1
-    near_rows: int = NEAR_ROWS
+    near_rows: int = 8
 
     def summary(self) -> dict:
         return {"core_growth": self.growth, "squire_delta": self.squire_delta,
@@ -101,10 +103,10 @@ LOAD_MODELS = ("kutta_joukowski", "normal")
 
 
 def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, chord: float,
-                  shed_every: int, rollup_every, loads_default: str,
-                  far_every: int = 1) -> VortexModel:
+                  shed_every: int, rollup_every, loads_default: str, far_every: int = 1,
+                  near_rows: int = 8) -> VortexModel:
     """The keys shared by both models: wing.core_radius, wake.core_growth, wake.squire_delta,
-    wake.near_rows, the top-level loads; rollup_every and far_every as the caller read them
+    the top-level loads; rollup_every, far_every and near_rows as the caller read them
     (rollup_every None: at each shedding)."""
     from .aero import SQUIRE_ALPHA
 
@@ -117,9 +119,8 @@ def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, c
     rollup = shed_every if rollup_every is None else rollup_every
     method = r.choice(wk, "wake.method", WAKE_METHODS, default="auto")
     theta = r.num(wk, "wake.tree_theta", default=TREE_THETA, lo=0.0, hi=0.9)
-    near = r.num(wk, "wake.near_rows", default=NEAR_ROWS, lo=1, integer=True)
     return VortexModel(growth, 4.0 * SQUIRE_ALPHA * delta * nu if growth == "squire" else 0.0,
-                       delta, bound, rollup, loads, method, theta, far_every, near)
+                       delta, bound, rollup, loads, method, theta, far_every, near_rows)
 
 
 class _Reader:
@@ -642,7 +643,7 @@ def _parse_butterfly(data: dict, r: _Reader):
         r.fail("time", f"expected at most {MAX_STEPS} steps in all")
     wk = r.section(data, "wake", {"shed_per_period", "periods", "core_radius", "shed_offset",
                                   "core_growth", "squire_delta", "rollups_per_period",
-                                  "method", "tree_theta", "far_sums_per_period", "near_rows"},
+                                  "method", "tree_theta", "far_sums_per_period", "near_periods"},
                    required=False)
     shed = r.num(wk, "wake.shed_per_period", default=BUTTERFLY_SHED_PER_PERIOD, lo=1,
                  integer=True)
@@ -669,8 +670,9 @@ def _parse_butterfly(data: dict, r: _Reader):
         r.fail("wake.far_sums_per_period", f"expected a multiple of wake.shed_per_period "
                                            f"({shed}) that divides time.steps_per_period "
                                            f"({spp}), got {far_sums}")
+    near = r.num(wk, "wake.near_periods", default=NEAR_PERIODS, lo=0.0, lo_open=True, hi=100.0)
     vortex = _vortex_model(r, data, w, wk, nu, pf.mean_chord, spp // shed, spp // rollups,
-                           BUTTERFLY_LOADS, spp // far_sums)
+                           BUTTERFLY_LOADS, spp // far_sums, max(1, math.ceil(near * shed - 1e-9)))
     sc = ButterflyScene(
         name=name, file=r.file, mode=mode, model=model, planform=pf, nc=nc, ns=ns,
         spacing=spacing, density=rho, speed=speed, viscosity=nu, joints=joints, period=period,

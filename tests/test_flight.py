@@ -127,7 +127,7 @@ def test_tethered_in_vacuum_reads_pure_inertia_with_zero_mean():
     ({"kinematics": {"period": 0.0}}, "kinematics.period"),
     ({"wake": {"shed_per_period": 30}}, "wake.shed_per_period"),
     ({"wake": {"far_sums_per_period": 30}}, "wake.far_sums_per_period"),
-    ({"wake": {"near_rows": 0}}, "wake.near_rows"),
+    ({"wake": {"near_periods": 0}}, "wake.near_periods"),
 ])
 def test_scene_errors(tmp_path, capsys, change, key):
     d = yaml.safe_load((SCENES / "tethered.yaml").read_text())
@@ -224,8 +224,9 @@ def test_multi_rate_far_wake_moves_the_tethered_loads_little():
     whole wake summed every step: over a tethered period after one of warm-up, lift, drag
     and pitching moment move by less than 3e-3 of their peaks and their means by less than
     1e-4 of the mean magnitude (measured: 0.7e-3, 1.9e-3, 0.9e-3 and 2e-5, 3e-5, 1.5e-5; at
-    1000 steps a period after two of warm-up 0.4e-3, 1.0e-3, 0.5e-3 and 5e-6; with 2 near
-    rows rather than 8 the peaks move by 3-9 %)."""
+    1000 steps a period after two of warm-up 0.4e-3, 1.0e-3, 0.5e-3 and 5e-6; with the
+    last 0.1 period summed every step rather than 0.4, 2 rows rather than 8, the peaks move
+    by 3-9 %)."""
     tables = []
     for sums in (500, 100):
         sc = scene.load(SCENES / "tethered.yaml", {
