@@ -285,11 +285,10 @@ class VortexLattice:
         self.last_rollup = 0    # the committed step of the last roll-up evaluation
         self.gamma_prev = np.zeros(npan)
         # the far wake's velocity at the wing's points at the last two sums, and that of the
-        # far rows after the next shedding (far_shed: a shedding since the last sum)
+        # far rows after the next shedding
         self.far_cur = np.zeros((3, npan + nmid))
         self.far_prev = np.zeros((3, npan + nmid))
         self.far_next = np.zeros((3, npan + nmid))
-        self.far_shed = False
         self.steps = 0          # committed steps
         self.last: AeroLoads | None = None
 
@@ -519,15 +518,14 @@ class VortexLattice:
         self.last = result
         flat = self.wake_lines.reshape(3, -1)
         if result.far_wake is not None:
-            # the far wake's sums (module docstring): after a shedding the previous one is
-            # that of the rows now far, taken with the one before
-            np.copyto(self.far_prev, self.far_next if self.far_shed else self.far_cur)
+            # the far wake's sums (module docstring): the first after a shedding (steps
+            # 1, 1 + shed_every, ...) takes as the previous one that of the rows now far
+            after_shed = (n_step - 1) % cfg.shed_every == 0
+            np.copyto(self.far_prev, self.far_next if after_shed else self.far_cur)
             np.copyto(self.far_cur, result.far_wake)
-            self.far_shed = False
             if result.far_wake_next is not None:
                 np.copyto(self.far_next, result.far_wake_next)
         if n_step % cfg.shed_every == 0:
-            self.far_shed = True
             self._shed(result, tau)
         npts = self.n_rows * (ns + 1)
         if cfg.free_wake and n_step % self.rollup_every == 0:
@@ -629,9 +627,7 @@ class VortexLattice:
     # ------------------------------------------------------------------ checkpoints
     _STATE_ARRAYS = ("wake_lines", "wake_gamma", "wake_age", "u_wake", "u_wake_prev",
                      "u_moved", "gamma_prev", "far_cur", "far_prev", "far_next")
-    _STATE_INTS = ("n_rows", "moved_rows", "moved_shed", "fresh_rows", "last_rollup", "steps",
-                   "far_shed")
-    _STATE_BOOLS = ("moved_shed", "far_shed")
+    _STATE_INTS = ("n_rows", "moved_rows", "moved_shed", "fresh_rows", "last_rollup", "steps")
 
     def state(self) -> dict:
         """Everything a committed step leaves for the next (wake, its velocity history, the
@@ -658,7 +654,7 @@ class VortexLattice:
             np.copyto(getattr(self, k), a)
         for k in self._STATE_INTS:
             v = int(state[k])
-            setattr(self, k, bool(v) if k in self._STATE_BOOLS else v)
+            setattr(self, k, bool(v) if k == "moved_shed" else v)
         self.last = (AeroLoads(**{f.name: np.array(state[f"last.{f.name}"])
                                   for f in dataclasses.fields(AeroLoads)
                                   if f"last.{f.name}" in state})

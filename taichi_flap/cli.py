@@ -50,9 +50,6 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: {message}\n")
 
 
-# set when a command ends where Taichi's teardown at exit may crash (__main__ then skips it)
-SKIP_TEARDOWN = False
-
 CONVERGE_HELP = """\
 A convergence study: run SCENE at several levels of one refinement, in parallel, and
 report how each metric converges.
@@ -562,8 +559,6 @@ def _render(args) -> int:
         bar.close()
         print(f"error: {exc}; install Debian's mesa-vulkan-drivers and libvulkan1 (README), or "
               "draw with Matplotlib: add --matplotlib", file=sys.stderr)
-        global SKIP_TEARDOWN
-        SKIP_TEARDOWN = True
         return 2
     except (OSError, ValueError, RuntimeError) as exc:    # RuntimeError: ffmpeg's, Taichi's
         bar.close()

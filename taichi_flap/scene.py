@@ -81,8 +81,8 @@ class VortexModel:
     loads: str
     method: str = "auto"          # the roll-up's sum: WAKE_METHODS
     tree_theta: float = TREE_THETA    # the treecode's opening angle
-    far_every: int = 1
-    near_rows: int = 8
+    far_every: int = 1            # 1: the whole wake every step (near_rows then unused)
+    near_rows: int = 1
 
     def summary(self) -> dict:
         return {"core_growth": self.growth, "squire_delta": self.squire_delta,
@@ -104,7 +104,7 @@ LOAD_MODELS = ("kutta_joukowski", "normal")
 
 def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, chord: float,
                   shed_every: int, rollup_every, loads_default: str, far_every: int = 1,
-                  near_rows: int = 8) -> VortexModel:
+                  near_rows: int = 1) -> VortexModel:
     """The keys shared by both models: wing.core_radius, wake.core_growth, wake.squire_delta,
     the top-level loads; rollup_every, far_every and near_rows as the caller read them
     (rollup_every None: at each shedding)."""
@@ -400,6 +400,16 @@ def _parse_wing(data: dict, r: _Reader) -> WingScene:
     return dataclasses.replace(sc, output=_output(r, data, (sc.steps - 1) * dt, dt))
 
 
+def _per_period(r: _Reader, wk: dict, key: str, default: int, shed: int, steps: int) -> int:
+    """wake.<key>, events a period: a multiple of the rows shed a period (so that a shedding
+    closes each interval) that divides the steps a period."""
+    n = r.num(wk, f"wake.{key}", default=default, lo=1, integer=True)
+    if n % shed or steps % n:
+        r.fail(f"wake.{key}", f"expected a multiple of wake.shed_per_period ({shed}) that "
+                              f"divides time.steps_per_period ({steps}), got {n}")
+    return n
+
+
 def _default_rollups(steps: int, shed: int) -> int:
     """Roll-ups per period by default: the most, up to BUTTERFLY_ROLLUPS, that are a multiple
     of the rows shed per period and divide the steps per period (the shedding rate itself
@@ -650,12 +660,7 @@ def _parse_butterfly(data: dict, r: _Reader):
     if spp % shed:
         r.fail("wake.shed_per_period", f"the step T/{spp} must divide the shedding interval "
                                        f"T/{shed} (steps_per_period a multiple of it)")
-    rollups = r.num(wk, "wake.rollups_per_period", default=_default_rollups(spp, shed), lo=1,
-                    integer=True)
-    if rollups % shed or spp % rollups:
-        r.fail("wake.rollups_per_period", f"expected a multiple of wake.shed_per_period ({shed}) "
-                                          f"that divides time.steps_per_period ({spp}), got "
-                                          f"{rollups}")
+    rollups = _per_period(r, wk, "rollups_per_period", _default_rollups(spp, shed), shed, spp)
     wake_periods = r.num(wk, "wake.periods", default=2.0, lo=0.0, lo_open=True)
     if wake_periods * shed * (ns + 1) > MAX_WAKE_VERTICES:
         r.fail("wake.periods", f"the wake would hold more than {MAX_WAKE_VERTICES} vertices")
@@ -665,11 +670,8 @@ def _parse_butterfly(data: dict, r: _Reader):
     offset = r.num(wk, "wake.shed_offset", default=0.25, lo=0.0, lo_open=True, hi=1.0)
     if "core_growth" not in wk:
         wk = {**wk, "core_growth": BUTTERFLY_CORE_GROWTH}
-    far_sums = r.num(wk, "wake.far_sums_per_period", default=rollups, lo=1, integer=True)
-    if far_sums % shed or spp % far_sums:
-        r.fail("wake.far_sums_per_period", f"expected a multiple of wake.shed_per_period "
-                                           f"({shed}) that divides time.steps_per_period "
-                                           f"({spp}), got {far_sums}")
+    # the roll-up's default rate, not its value: a study of the roll-up keeps the far sums
+    far_sums = _per_period(r, wk, "far_sums_per_period", _default_rollups(spp, shed), shed, spp)
     near = r.num(wk, "wake.near_periods", default=NEAR_PERIODS, lo=0.0, lo_open=True, hi=100.0)
     vortex = _vortex_model(r, data, w, wk, nu, pf.mean_chord, spp // shed, spp // rollups,
                            BUTTERFLY_LOADS, spp // far_sums, max(1, math.ceil(near * shed - 1e-9)))

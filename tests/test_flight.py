@@ -241,3 +241,12 @@ def test_multi_rate_far_wake_moves_the_tethered_loads_little():
         whole, multi = (t[:, cols.index(name)] for t in tables)
         assert np.abs(multi - whole).max() < 3e-3 * np.abs(whole).max(), name
         assert abs(multi.mean() - whole.mean()) < 1e-4 * np.abs(whole).mean(), name
+
+
+def test_far_sums_keep_their_default_rate_when_the_roll_up_is_refined():
+    """The far wake's sums default to 200 a period whatever wake.rollups_per_period says, so
+    that the roll-up study of scenes/convergence/ refines the roll-up alone (at 20 roll-ups
+    a period, far sums as rare would extrapolate over 50 steps)."""
+    for rollups in (20, 200, 1000):
+        sc = scene.load(SCENES / "tethered.yaml", {"wake": {"rollups_per_period": rollups}})
+        assert sc.vortex.rollup_every == 1000 // rollups and sc.vortex.far_every == 5

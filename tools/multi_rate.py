@@ -49,9 +49,12 @@ def main(argv):
         _, r, secs = run(name, int(far), float(near))
         d = np.abs(r.table - ref.table).max(axis=0) / (np.abs(ref.table).max(axis=0) + 1e-300)
         text = " ".join(f"{c} {d[cols.index(c)]:.1e}" for c in COLUMNS if c in cols)
-        means = " ".join(
-            f"{c} {abs(r.table[:, cols.index(c)].mean() - ref.table[:, cols.index(c)].mean()) / np.abs(ref.table[:, cols.index(c)]).mean():.1e}"
-            for c in ("L", "D", "M") if c in cols)
+        means = []
+        for c in ("L", "D", "M"):
+            if c in cols:
+                new, old = r.table[:, cols.index(c)], ref.table[:, cols.index(c)]
+                means.append(f"{c} {abs(new.mean() - old.mean()) / np.abs(old).mean():.1e}")
+        means = " ".join(means)
         print(f"  {far} sums a period, near {near} T: {secs:.1f} s; max change / max: {text}"
               + (f"; mean change / mean: {means}" if means else ""))
 
