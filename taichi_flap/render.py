@@ -216,9 +216,6 @@ class GGUI:
 
 
 _WINDOWS: dict = {}
-# set when a GGUI window could not start: Taichi's teardown at exit may then crash, so the
-# command line (taichi_flap/__main__.py) ends without it
-START_FAILED = False
 _OPAQUE = np.array([0, 0, 0, 255], np.uint8).view(np.uint32)[0]   # an RGBA word's alpha
 
 
@@ -240,7 +237,6 @@ def _native_stderr_silenced():
 def _window(size):
     """The offscreen window of a size. One at a time: a process that held two GGUI windows
     at once crashes at exit (Taichi 1.7), so a window of another size replaces the last."""
-    global START_FAILED
     if size not in _WINDOWS:
         import taichi as ti
 
@@ -249,7 +245,6 @@ def _window(size):
             with _native_stderr_silenced():       # Taichi's C++ "RHI Error" line
                 win = ti.ui.Window("taichi_flap", size, show_window=False)
         except Exception as exc:  # noqa: BLE001 - Taichi raises RuntimeError, or worse
-            START_FAILED = True
             raise Unavailable(f"no Vulkan device for the GGUI renderer ({str(exc)[:80]})"
                               ) from None
         if not _REGISTERED:

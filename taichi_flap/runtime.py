@@ -100,12 +100,14 @@ def _init(**kw):
     and the BLAS behind NumPy held to one thread: the solver's dense systems are small (tens
     to a few thousand unknowns, one LU a step), and BLAS's own thread pool fights Taichi's
     for the same cores (measured here under load: a 128 x 128 solve took 110 ms on two
-    OpenBLAS threads, 0.28 ms on one)."""
+    OpenBLAS threads, 0.28 ms on one). The BLAS is limited before ti.init: threadpoolctl's
+    scan of the loaded libraries after it made about one process in four crash at exit
+    (SIGSEGV or SIGBUS after its last line; none in 12 with this order)."""
     from threadpoolctl import threadpool_limits
 
+    threadpool_limits(limits=1, user_api="blas")
     with contextlib.redirect_stdout(io.StringIO()):
         ti.init(**kw)
-    threadpool_limits(limits=1, user_api="blas")
 
 
 def backend() -> str | None:
