@@ -45,10 +45,9 @@ def test_a_run_asked_for_a_gpu_runs_on_what_there_is(tmp_path):
 
 def test_a_process_that_started_taichi_exits_cleanly():
     """Ten processes, one after another, that start Taichi through runtime.ensure all exit
-    with status 0. With
-    the BLAS limited after ti.init (threadpoolctl scanning the libraries Taichi had loaded)
-    about one in four crashed at exit (SIGSEGV or SIGBUS after their last line; measured
-    3 in 8), so this fails with a probability of about 0.95."""
+    with status 0. With the BLAS limited after ti.init (threadpoolctl scanning the libraries
+    Taichi had loaded) about one in four crashed at exit (SIGSEGV or SIGBUS after their last
+    line; measured 3 in 8; this test failed 2 runs in 2 with that order)."""
     code = "from taichi_flap import runtime; runtime.ensure('cpu')"
     status = [subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                              timeout=120).returncode for _ in range(10)]
