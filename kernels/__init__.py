@@ -12,3 +12,5 @@ import taichi as ti
 F64_1 = ti.types.ndarray(dtype=ti.f64, ndim=1)
 F64_2 = ti.types.ndarray(dtype=ti.f64, ndim=2)
 F64_3 = ti.types.ndarray(dtype=ti.f64, ndim=3)
+# float32: the mixed-precision copies of a roll-up's segments and targets (biot_savart.py)
+F32_2 = ti.types.ndarray(dtype=ti.f32, ndim=2)

@@ -31,10 +31,25 @@ denominator keeps 0/0 out for delta = 0 (a test setting only: scenes require cor
 Symmetry plane y = 0: the image of a segment (a, b, G) is (Ma, Mb, -G) with M = diag(1,-1,1);
 its velocity at p equals M v(Mp) of the segment itself, so the image costs a second point,
 not a second segment load.
+
+Mixed precision (a wake's roll-up, taichi_flap/aero.py): the segments and the targets are
+copied to float32, x and z measured from the targets' bounding-box centre (y stays absolute:
+the mirror plane is y = 0), each evaluation is done in float32, and the sum is float32 over
+blocks of MIXED_BLOCK segments, float64 over the blocks. On the CPU it runs at twice the
+double sum's rate (the divide/sqrt unit does twice the lanes; tools/bench.py). Its error is
+float32's rounding of the coordinates, 2^-24 of their distance from the centre, relative to
+a pair's separation: largest for the closest pairs, a vertex and its own line's segments a
+core apart, so it grows with the wake's extent over its cores (measured: about 1e-6 of the
+largest velocity on the butterfly's two-period wake and on a rolled-up sheet,
+tests/test_biot_savart.py; 4e-5 on the AR 8 start's wake of 200 rows, 12.5 chords long with
+cores of 0.01 chords, tools/bench.py: the treecode's error at its default angle). A far
+pair's difference of two similar terms loses the digits of its distance over its length,
+in a contribution that falls off as the square of that ratio. The wing's own sums (its
+influence matrix, its loads, the wake at its points) are double throughout.
 """
 import taichi as ti
 
-from . import F64_1, F64_2, settings
+from . import F32_2, F64_1, F64_2, settings
 
 FOUR_PI_INV = 1.0 / (4.0 * 3.141592653589793)
 # The parallel loop of a sum runs over (point, chunk of segments) items. Taichi's CPU
@@ -51,15 +66,23 @@ FEW_POINTS = PARALLEL_ITEMS      # below this many points the segments are chunk
 # the chunk sums: n_chunk * n_pts <= ceil(PARALLEL_ITEMS / n_pts) * n_pts
 # < PARALLEL_ITEMS + n_pts <= PARALLEL_ITEMS + FEW_POINTS
 SCRATCH_SHAPE = (3, PARALLEL_ITEMS + FEW_POINTS)
+# segments summed in float32 before the float64 sum (module docstring): the float32 sum's
+# rounding grows with its length, and 64 keeps it near that of one evaluation
+MIXED_BLOCK = 64
+# the float32 guard against 0/0 (the double sum's 1e-300 is below float32's range); the
+# smallest denominator of a scene, s1 s2 d2 |r0|^2 at a vertex on its own segment's end with
+# the butterfly's cores (1.5e-3 m, segments of 5e-3 m), is about 1e-16
+TINY_F32 = 1e-30
 
 
 @ti.func
-def segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, d2):
+def segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, d2, tiny=1e-300):
     """Velocity (vx, vy, vz) at p induced by the segment a -> b of circulation g, core
     delta^2 = d2.
 
     Units: lengths in m, g in m^2/s, d2 in m^2; result in m/s, without the 1/(4 pi) factor
-    (callers apply it once per sum).
+    (callers apply it once per sum). In the precision of its arguments: tiny, the guard of
+    the denominator, of that precision too (TINY_F32 in float32).
     """
     r1x = px - ax
     r1y = py - ay
@@ -79,22 +102,24 @@ def segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, d2):
     s2 = ti.sqrt(r2x * r2x + r2y * r2y + r2z * r2z + d2)
     e1 = l0x * r1x + l0y * r1y + l0z * r1z
     e2 = l0x * r2x + l0y * r2y + l0z * r2z
-    k = g * (e1 * s2 - e2 * s1) / (s1 * s2 * (c2 + d2 * l2) + 1e-300)
+    k = g * (e1 * s2 - e2 * s1) / (s1 * s2 * (c2 + d2 * l2) + tiny)
     return k * cx, k * cy, k * cz
 
 
 @ti.func
-def mirrored_pair_velocity(px, py, pz, seg_a: ti.template(), seg_b: ti.template(), j, g, d2):
-    """Velocity at p of segment j of the table (ends seg_a, seg_b) with circulation g and
-    core d2 plus that of its image in y = 0 (module docstring), without the 1/(4 pi)."""
+def mirrored_pair_velocity(px, py, pz, seg_a: ti.template(), seg_b: ti.template(), j, g, d2,
+                           tiny=1e-300, b0: ti.template() = 0):
+    """Velocity at p of segment j of the table (ends seg_a[0:3], seg_b[b0:b0+3]) with
+    circulation g and core d2 plus that of its image in y = 0 (module docstring), without
+    the 1/(4 pi); tiny as in segment_velocity."""
     ax = seg_a[0, j]
     ay = seg_a[1, j]
     az = seg_a[2, j]
-    bx = seg_b[0, j]
-    by = seg_b[1, j]
-    bz = seg_b[2, j]
-    vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, d2)
-    wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, g, d2)
+    bx = seg_b[b0, j]
+    by = seg_b[b0 + 1, j]
+    bz = seg_b[b0 + 2, j]
+    vx, vy, vz = segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, d2, tiny)
+    wx, wy, wz = segment_velocity(px, -py, pz, ax, ay, az, bx, by, bz, g, d2, tiny)
     return vx + wx, vy - wy, vz + wz
 
 
@@ -125,6 +150,83 @@ def segment_sum(px, py, pz, pc2, seg_a: ti.template(), seg_b: ti.template(),
 
 
 @ti.func
+def segment_sum_mixed(i, pts32: ti.template(), seg32: ti.template(), j0, j1, symmetric):
+    """segment_sum at target i over the float32 tables of to_mixed (module docstring): each
+    evaluation float32, summed in float32 over blocks of MIXED_BLOCK segments and in float64
+    over the blocks; returns the float64 sum."""
+    px = pts32[0, i]
+    py = pts32[1, i]
+    pz = pts32[2, i]
+    pc2 = pts32[3, i]
+    sx = 0.0
+    sy = 0.0
+    sz = 0.0
+    tiny = ti.f32(TINY_F32)
+    for blk in range((j1 - j0 + MIXED_BLOCK - 1) // MIXED_BLOCK):
+        jb = j0 + blk * MIXED_BLOCK
+        je = ti.min(jb + MIXED_BLOCK, j1)
+        bx = ti.f32(0.0)
+        by = ti.f32(0.0)
+        bz = ti.f32(0.0)
+        if symmetric != 0:
+            for j in range(jb, je):
+                vx, vy, vz = mirrored_pair_velocity(px, py, pz, seg32, seg32, j, seg32[6, j],
+                                                    seg32[7, j] + pc2, tiny, 3)
+                bx += vx
+                by += vy
+                bz += vz
+        else:
+            for j in range(jb, je):
+                vx, vy, vz = segment_velocity(px, py, pz, seg32[0, j], seg32[1, j], seg32[2, j],
+                                              seg32[3, j], seg32[4, j], seg32[5, j],
+                                              seg32[6, j], seg32[7, j] + pc2, tiny)
+                bx += vx
+                by += vy
+                bz += vz
+        sx += ti.f64(bx)
+        sy += ti.f64(by)
+        sz += ti.f64(bz)
+    return sx, sy, sz
+
+
+@ti.func
+def to_mixed(pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.template(),
+             seg_b: ti.template(), seg_g: ti.template(), seg_c2: ti.template(), n_seg,
+             pts32: ti.template(), seg32: ti.template(), origin: ti.template()):
+    """The float32 tables of a mixed-precision sum: the targets pts[:, :n_pts] and their
+    cores pt_c2 into pts32 (4, >= n_pts): x, y, z, core; the segments 0..n_seg-1 into seg32
+    (8, >= n_seg): a, b, strength, core; all from origin (3,), m: the targets' bounding-box
+    centre in x and z, the mirror plane in y (module docstring). Loops to be called at a
+    kernel's top level."""
+    ti.loop_config(serialize=True)      # a reduction over a few hundred to thousand points
+    for _ in range(1):
+        lo_x = pts[0, 0]
+        hi_x = pts[0, 0]
+        lo_z = pts[2, 0]
+        hi_z = pts[2, 0]
+        for i in range(n_pts):
+            lo_x = ti.min(lo_x, pts[0, i])
+            hi_x = ti.max(hi_x, pts[0, i])
+            lo_z = ti.min(lo_z, pts[2, i])
+            hi_z = ti.max(hi_z, pts[2, i])
+        origin[0] = 0.5 * (lo_x + hi_x)
+        origin[1] = 0.0
+        origin[2] = 0.5 * (lo_z + hi_z)
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
+    for i in range(n_pts):
+        for k in ti.static(range(3)):
+            pts32[k, i] = ti.f32(pts[k, i] - origin[k])
+        pts32[3, i] = ti.f32(pt_c2[i])
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)
+    for j in range(n_seg):
+        for k in ti.static(range(3)):
+            seg32[k, j] = ti.f32(seg_a[k, j] - origin[k])
+            seg32[3 + k, j] = ti.f32(seg_b[k, j] - origin[k])
+        seg32[6, j] = ti.f32(seg_g[j])
+        seg32[7, j] = ti.f32(seg_c2[j])
+
+
+@ti.func
 def chunk_count(n_pts, n_seg):
     """How many chunks the segments of a sum at n_pts points are split into (see the
     constants above): 1 from FEW_POINTS points on, else enough for PARALLEL_ITEMS items, at
@@ -137,20 +239,16 @@ def chunk_count(n_pts, n_seg):
 
 
 @ti.func
-def velocity_task(t, pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.template(),
-                  seg_b: ti.template(), seg_g: ti.template(), seg_c2: ti.template(), s0, s1,
-                  n_chunk, symmetric, out: ti.template(), partial: ti.template(), p0=0):
-    """Task t < n_pts * n_chunk of the sum over segments s0..s1-1 (and images): point
-    i = t % n_pts, chunk c = t // n_pts. One chunk writes out[:, i] (m/s); several write their
-    sums to partial[:, p0 + t] for reduce_chunks (p0: where this sum's columns start, so that
-    several sums of one loop share the scratch)."""
+def _task_range(t, n_pts, s0, s1, n_chunk):
+    """Point i and segments [j0, j1) of task t of a chunked sum (velocity_task)."""
     per = (s1 - s0 + n_chunk - 1) // n_chunk
-    i = t % n_pts
-    c = t // n_pts
-    j0 = s0 + c * per
-    j1 = ti.min(j0 + per, s1)
-    sx, sy, sz = segment_sum(pts[0, i], pts[1, i], pts[2, i], pt_c2[i], seg_a, seg_b, seg_g,
-                             seg_c2, j0, j1, symmetric)
+    j0 = s0 + (t // n_pts) * per
+    return t % n_pts, j0, ti.min(j0 + per, s1)
+
+
+@ti.func
+def _task_result(t, i, n_chunk, sx, sy, sz, out: ti.template(), partial: ti.template(), p0):
+    """A task's sum (without the 1/(4 pi)) to out[:, i], or to its chunk's column of partial."""
     if n_chunk == 1:
         out[0, i] = sx * FOUR_PI_INV
         out[1, i] = sy * FOUR_PI_INV
@@ -159,6 +257,20 @@ def velocity_task(t, pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.
         partial[0, p0 + t] = sx
         partial[1, p0 + t] = sy
         partial[2, p0 + t] = sz
+
+
+@ti.func
+def velocity_task(t, pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.template(),
+                  seg_b: ti.template(), seg_g: ti.template(), seg_c2: ti.template(), s0, s1,
+                  n_chunk, symmetric, out: ti.template(), partial: ti.template(), p0=0):
+    """Task t < n_pts * n_chunk of the sum over segments s0..s1-1 (and images): point
+    i = t % n_pts, chunk c = t // n_pts. One chunk writes out[:, i] (m/s); several write their
+    sums to partial[:, p0 + t] for reduce_chunks (p0: where this sum's columns start, so that
+    several sums of one loop share the scratch)."""
+    i, j0, j1 = _task_range(t, n_pts, s0, s1, n_chunk)
+    sx, sy, sz = segment_sum(pts[0, i], pts[1, i], pts[2, i], pt_c2[i], seg_a, seg_b, seg_g,
+                             seg_c2, j0, j1, symmetric)
+    _task_result(t, i, n_chunk, sx, sy, sz, out, partial, p0)
 
 
 @ti.func
@@ -186,6 +298,19 @@ def velocity_loops(pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.te
     for t in range(n_pts * n_chunk):
         velocity_task(t, pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, s0, s1, n_chunk,
                       symmetric, out, partial)
+    reduce_chunks(n_pts, n_chunk, partial, out)
+
+
+@ti.func
+def mixed_velocity_loops(pts32: ti.template(), n_pts, seg32: ti.template(), n_seg, symmetric,
+                         out: ti.template(), partial: ti.template()):
+    """velocity_loops over the float32 tables of to_mixed (module docstring), segments
+    0..n_seg-1; out (3, >= n_pts) float64, m/s."""
+    n_chunk = chunk_count(n_pts, n_seg)
+    for t in range(n_pts * n_chunk):
+        i, j0, j1 = _task_range(t, n_pts, 0, n_seg, n_chunk)
+        sx, sy, sz = segment_sum_mixed(i, pts32, seg32, j0, j1, symmetric)
+        _task_result(t, i, n_chunk, sx, sy, sz, out, partial, 0)
     reduce_chunks(n_pts, n_chunk, partial, out)
 
 
@@ -236,3 +361,15 @@ def velocity_at_points(
     """
     velocity_loops(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, 0, n_seg, symmetric, out,
                    partial)
+
+
+@ti.kernel
+def velocity_at_points_mixed(
+    pts: F64_2, pt_c2: F64_1, n_pts: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1,
+    seg_c2: F64_1, n_seg: ti.i32, symmetric: ti.i32, out: F64_2, partial: F64_2,
+    pts32: F32_2, seg32: F32_2, origin: F64_1,
+):
+    """velocity_at_points in mixed precision (module docstring), through the float32 tables
+    pts32 (4, >= n_pts) and seg32 (8, >= n_seg) from origin (3,) (to_mixed)."""
+    to_mixed(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, n_seg, pts32, seg32, origin)
+    mixed_velocity_loops(pts32, n_pts, seg32, n_seg, symmetric, out, partial)

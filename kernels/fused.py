@@ -13,17 +13,18 @@ in parallel for a large one (the caller's choice). For a small wing (tens of pan
 whole evaluation is one launch, evaluate_small, with the dense solve done inside it in one
 thread: on the 2-core machine of issue 10 an array argument cost 10-18 us, so that saves
 the second launch's arguments and the LAPACK call from Python. The solver binds
-evaluate_small and lattice_velocity once (kernels/prepared.py), so on the CPU their arguments
-no longer cost anything per launch; the two-launch path and the queries are plain calls.
+evaluate_small and the roll-up's lattice_velocity_mixed (or lattice_velocity, its double
+twin) once (kernels/prepared.py), so on the CPU their arguments no longer cost anything per
+launch; the two-launch path and the queries (double precision) are plain calls.
 """
 import taichi as ti
 
-from . import F64_1, F64_2, F64_3, settings
+from . import F32_2, F64_1, F64_2, F64_3, settings
 
 I32_1 = ti.types.ndarray(dtype=ti.i32, ndim=1)
 
-from .biot_savart import (add_velocity_loop, chunk_count, reduce_chunks, velocity_loops,
-                          velocity_task)
+from .biot_savart import (add_velocity_loop, chunk_count, mixed_velocity_loops, reduce_chunks,
+                          to_mixed, velocity_loops, velocity_task)
 from .geometry import geometry_loops, midpoint_loops, shed_line_loop
 from .influence import assemble_loop, influence_row
 from .lattice import rows_segment_count, segment_loops, wing_strength_loops
@@ -290,3 +291,21 @@ def lattice_velocity(
     n_seg = rows_segment_count(r1 - r0, ring.shape[2] - 1)
     velocity_loops(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, 0, n_seg, symmetric, out,
                    partial)
+
+
+@ti.kernel
+def lattice_velocity_mixed(
+    ring: F64_3, gamma: F64_1, shed_line: F64_2, wake_lines: F64_3, wake_gamma: F64_2,
+    line_c2: F64_1, r0: ti.i32, r1: ti.i32, pts: F64_2, pt_c2: F64_1, n_pts: ti.i32,
+    symmetric: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1, out: F64_2,
+    partial: F64_2, pts32: F32_2, seg32: F32_2, origin: F64_1,
+):
+    """lattice_velocity in mixed precision (kernels/biot_savart.py): the segments built in
+    float64, then copied with the targets to the float32 tables pts32 (4, >= n_pts) and
+    seg32 (8, >= n_seg) from origin (3,) and summed there; out (3, >= n_pts) in float64,
+    m/s. For a wake's roll-up."""
+    segment_loops(ring, gamma, shed_line, wake_lines, wake_gamma, line_c2, r0, r1, 0, seg_a,
+                  seg_b, seg_g, seg_c2)
+    n_seg = rows_segment_count(r1 - r0, ring.shape[2] - 1)
+    to_mixed(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, n_seg, pts32, seg32, origin)
+    mixed_velocity_loops(pts32, n_pts, seg32, n_seg, symmetric, out, partial)

@@ -59,7 +59,10 @@ done by the Barnes-Hut treecode of kernels/treecode.py, to a relative error of a
 its opening angle 0.3 (tests/test_treecode.py); the wake's velocity at the wing's own points
 (a few hundred of them, linear in the wake) and the induced_velocity query are always the
 direct sum. With "auto" a growing wake changes method when it crosses the size, a change of
-the roll-up's velocity of the order of the tree's error.
+the roll-up's velocity of the order of the tree's error. The direct sum is by default in
+mixed precision (``rollup_precision`` "mixed": float32 terms, float64 sums,
+kernels/biot_savart.py), twice as fast as in double at about 1e-6 of the largest velocity;
+everything else here, the treecode included, is float64.
 
 The wake's velocity at the wing's own points (collocation points and midpoints) is most of an
 evaluation's work. With ``far_every`` k > 1 it is a multi-rate sum: the newest ``near_rows``
@@ -112,9 +115,13 @@ PARALLEL_SELF_SUM = 200_000
 SMALL_SOLVE = 64
 # segments of the whole lattice from which method "auto" rolls the wake up with the treecode:
 # tools/bench_tree.py measured the direct sum 0.94 x the tree's time at 1e4 segments and
-# 1.52 x at 2e4 (a rolled-up sheet, targets at its vertices, theta 0.3; 5.53 x at 1e5)
+# 1.52 x at 2e4 (a rolled-up sheet, targets at its vertices, theta 0.3; 5.53 x at 1e5), and
+# the mixed-precision direct sum (the default) 0.61 x at 1e4, 1.01 x at 2e4 (another machine)
 TREE_MIN_SEGMENTS = 20_000
 WAKE_METHODS = ("auto", "direct", "tree")
+# the roll-up's direct sum in float32 with float64 sums over blocks (kernels/biot_savart.py:
+# twice as fast, about 1e-6 of the velocity), or in float64 throughout
+ROLLUP_PRECISIONS = ("mixed", "double")
 # Squire's constant in the growth of a viscous vortex core, r^2 = r0^2 + 4 alpha delta nu t
 # (Squire 1965; alpha from the Lamb-Oseen vortex, whose peak velocity is at 1.12091 sqrt(4 nu t))
 SQUIRE_ALPHA = 1.25643
@@ -155,6 +162,7 @@ class AeroConfig:
     tree_theta: float = treecode.THETA   # the treecode's opening angle
     far_every: int = 1            # steps between sums of the far wake at the wing (1: every step)
     near_rows: int = 8            # shed rows summed at the wing every step (module docstring)
+    rollup_precision: str = "mixed"   # the roll-up's direct sum: ROLLUP_PRECISIONS
 
 
 @dataclass(frozen=True)
@@ -208,6 +216,9 @@ class VortexLattice:
                              f"({cfg.shed_every})")
         if cfg.near_rows < 1:
             raise ValueError(f"near_rows must be at least 1, got {cfg.near_rows!r}")
+        if cfg.rollup_precision not in ROLLUP_PRECISIONS:
+            raise ValueError(f"rollup_precision must be one of {ROLLUP_PRECISIONS}, got "
+                             f"{cfg.rollup_precision!r}")
         self.cfg = cfg
         self.rollup_every = rollup
         self.tree: treecode.SegmentTree | None = None     # made on the first tree sum
@@ -347,19 +358,26 @@ class VortexLattice:
 
     def _bind_rollup(self) -> SimpleNamespace:
         """The roll-up's direct sum (fused.lattice_velocity at the material vertices and the
-        trailing edge) bound to arrays of its own for the wing state (copied in) and the
-        velocities (read out), beside the lattice's targets, wake and scratch
-        (kernels/prepared.py)."""
+        trailing edge, or its mixed-precision twin) bound to arrays of its own for the wing
+        state (copied in) and the velocities (read out), beside the lattice's targets, wake
+        and scratch (kernels/prepared.py)."""
         nc, ns = self.nc, self.ns
         grid = (3, nc + 1, ns + 1)
         b = SimpleNamespace(ring=np.zeros(grid), gamma=np.zeros(nc * ns),
                             shed_line=np.zeros((3, ns + 1)),
                             line_c2=np.zeros_like(self.line_c2),
                             out=np.zeros_like(self.rollup_pts))
-        b.launch = prepared.Prepared(
-            fused.lattice_velocity, b.ring, b.gamma, b.shed_line, self.wake_lines,
-            self.wake_gamma, b.line_c2, 0, nc + 1, self.rollup_pts, self.rollup_c2, 0, self.sym,
-            self.seg_a, self.seg_b, self.seg_g, self.seg_c2, b.out, self.partial)
+        args = [b.ring, b.gamma, b.shed_line, self.wake_lines, self.wake_gamma, b.line_c2, 0,
+                nc + 1, self.rollup_pts, self.rollup_c2, 0, self.sym, self.seg_a, self.seg_b,
+                self.seg_g, self.seg_c2, b.out, self.partial]
+        kernel = fused.lattice_velocity
+        if self.cfg.rollup_precision == "mixed":
+            # the float32 tables of the targets and of the whole lattice's segments
+            n_seg = lattice.segment_count(nc + 1 + self.cap, ns)
+            args += [np.zeros((4, self.rollup_pts.shape[1]), np.float32),
+                     np.zeros((8, n_seg), np.float32), np.zeros(3)]
+            kernel = fused.lattice_velocity_mixed
+        b.launch = prepared.Prepared(kernel, *args)
         self._roll = b
         return b
 

@@ -55,6 +55,8 @@ class WingScene:
 # kernels/treecode.THETA, repeated here because scenes know nothing of Taichi (a test ties them)
 WAKE_METHODS = ("auto", "direct", "tree")
 TREE_THETA = 0.3
+# the roll-up's direct sum in mixed or double precision: aero.ROLLUP_PRECISIONS (a test ties them)
+ROLLUP_PRECISIONS = ("mixed", "double")
 # the butterfly's wake summed at the wing every step: the rows shed over the last 0.4 T
 # (8 of the default 20 a period; docs/scenes.md, wake.near_periods)
 NEAR_PERIODS = 0.4
@@ -67,7 +69,9 @@ class VortexModel:
     core_growth: d(r^2)/d(age) of a wake core, m^2/s: 4 alpha delta nu for Squire's growth
     (aero.SQUIRE_ALPHA), 0 for a fixed core; growth names it ("none" | "squire").
     bound_core: the core of the wing's own lattice, m. rollup_every: steps between the
-    wake's roll-up evaluations. loads: "kutta_joukowski" | "normal" (kernels/loads.py).
+    wake's roll-up evaluations; rollup_precision: its direct sum in "mixed" (float32 terms,
+    float64 sums) or "double" precision. loads: "kutta_joukowski" | "normal"
+    (kernels/loads.py).
     far_every: steps between sums of the far wake's velocity at the wing, extrapolated in
     between (1: the whole wake summed every step); near_rows: the newest shed rows summed
     every step (taichi_flap/aero.py's multi-rate wake sum).
@@ -83,20 +87,23 @@ class VortexModel:
     tree_theta: float = TREE_THETA    # the treecode's opening angle
     far_every: int = 1            # 1: the whole wake every step (near_rows then unused)
     near_rows: int = 1
+    rollup_precision: str = "mixed"   # ROLLUP_PRECISIONS
 
     def summary(self) -> dict:
         return {"core_growth": self.growth, "squire_delta": self.squire_delta,
                 "core_growth_m2_per_s": self.core_growth, "bound_core": self.bound_core,
                 "rollup_every": self.rollup_every, "loads": self.loads,
                 "wake_method": self.method, "tree_theta": self.tree_theta,
-                "far_every": self.far_every, "near_rows": self.near_rows}
+                "far_every": self.far_every, "near_rows": self.near_rows,
+                "rollup_precision": self.rollup_precision}
 
     def aero_options(self) -> dict:
         """The aero.AeroConfig keywords of this model."""
         return dict(bound_core=self.bound_core, core_growth=self.core_growth,
                     rollup_every=self.rollup_every, normal_loads=self.loads == "normal",
                     wake_method=self.method, tree_theta=self.tree_theta,
-                    far_every=self.far_every, near_rows=self.near_rows)
+                    far_every=self.far_every, near_rows=self.near_rows,
+                    rollup_precision=self.rollup_precision)
 
 
 LOAD_MODELS = ("kutta_joukowski", "normal")
@@ -106,7 +113,8 @@ def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, c
                   shed_every: int, rollup_every, loads_default: str, far_every: int = 1,
                   near_rows: int = 1) -> VortexModel:
     """The keys shared by both models: wing.core_radius, wake.core_growth, wake.squire_delta,
-    the top-level loads; rollup_every, far_every and near_rows as the caller read them
+    wake.method, wake.tree_theta, wake.rollup_precision, the top-level loads; rollup_every,
+    far_every and near_rows as the caller read them
     (rollup_every None: at each shedding)."""
     from .aero import SQUIRE_ALPHA
 
@@ -119,8 +127,10 @@ def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, c
     rollup = shed_every if rollup_every is None else rollup_every
     method = r.choice(wk, "wake.method", WAKE_METHODS, default="auto")
     theta = r.num(wk, "wake.tree_theta", default=TREE_THETA, lo=0.0, hi=0.9)
+    precision = r.choice(wk, "wake.rollup_precision", ROLLUP_PRECISIONS, default="mixed")
     return VortexModel(growth, 4.0 * SQUIRE_ALPHA * delta * nu if growth == "squire" else 0.0,
-                       delta, bound, rollup, loads, method, theta, far_every, near_rows)
+                       delta, bound, rollup, loads, method, theta, far_every, near_rows,
+                       precision)
 
 
 class _Reader:
@@ -362,7 +372,7 @@ def _parse_wing(data: dict, r: _Reader) -> WingScene:
 
     wk = r.section(data, "wake", {"free", "shed_every", "rows", "periods", "core_radius",
                                   "shed_offset", "core_growth", "squire_delta", "rollup_every",
-                                  "method", "tree_theta"},
+                                  "method", "tree_theta", "rollup_precision"},
                    required=False)
     free = r.boolean(wk, "wake.free", True)
     shed_every = r.num(wk, "wake.shed_every", default=1, lo=1, integer=True)
@@ -653,7 +663,8 @@ def _parse_butterfly(data: dict, r: _Reader):
         r.fail("time", f"expected at most {MAX_STEPS} steps in all")
     wk = r.section(data, "wake", {"shed_per_period", "periods", "core_radius", "shed_offset",
                                   "core_growth", "squire_delta", "rollups_per_period",
-                                  "method", "tree_theta", "far_sums_per_period", "near_periods"},
+                                  "method", "tree_theta", "far_sums_per_period", "near_periods",
+                                  "rollup_precision"},
                    required=False)
     shed = r.num(wk, "wake.shed_per_period", default=BUTTERFLY_SHED_PER_PERIOD, lo=1,
                  integer=True)

@@ -76,10 +76,12 @@ def test_shed_rows_carry_the_trailing_edge_circulation_of_their_shedding():
 def test_symmetric_half_model_equals_the_full_model():
     """Solving one half with image vortices reproduces the full-span model to 1e-10: total
     force and moment (lateral parts zero) and each panel's circulation, through a free-wake
-    flapping run."""
-    sc_h, vl_h, X_h = make()
-    full = {**BASE, "wing": {**BASE["wing"], "symmetric": False,
-                             "panels": {"chordwise": 3, "spanwise": 10}}}
+    flapping run (the roll-up's sum in double precision: in mixed, float32 rounding breaks
+    the full model's symmetry at about 1e-9)."""
+    double = {**BASE["wake"], "rollup_precision": "double"}
+    sc_h, vl_h, X_h = make(wake=double)
+    full = {**BASE, "wake": double, "wing": {**BASE["wing"], "symmetric": False,
+                                             "panels": {"chordwise": 3, "spanwise": 10}}}
     sc_f = scene.parse(full)
     vl_f, X_f = simulate.build(sc_f)
     for n in range(10):

@@ -1,7 +1,8 @@
 """Checks of the straight-segment Biot-Savart kernel (kernels/biot_savart.py) against closed
 forms: the finite segment, the square ring, the far-field dipole, the Rosenhead-Moore core
 (beside a straight filament and on a circular ring), the absence of singular evaluations,
-the image system and the target count."""
+the image system and the target count; and the roll-up's mixed-precision sum against the
+double one."""
 import numpy as np
 import pytest
 
@@ -364,3 +365,59 @@ def test_the_chunk_scratch_holds_the_largest_chunked_sum():
     chunked = induced(pts[:, :n], a, b, g, 1e-4, 1)
     whole = induced(pts, a, b, g, 1e-4, 1)[:, :n]
     np.testing.assert_allclose(chunked, whole, rtol=1e-12, atol=1e-12 * np.abs(whole).max())
+
+
+# ---------------------------------------------------------------- mixed precision (roll-up)
+from taichi_flap.kernels.biot_savart import velocity_at_points_mixed  # noqa: E402
+
+from sheets import rolled_up_sheet  # noqa: E402
+
+
+def mixed(pts, pt_c2, seg, symmetric):
+    sa, sb, sg, sc = seg
+    n, m = pts.shape[1], sg.size
+    out = np.zeros_like(pts)
+    velocity_at_points_mixed(pts, pt_c2, n, sa, sb, sg, sc, m, symmetric, out, SCRATCH,
+                             np.zeros((4, n), np.float32), np.zeros((8, m), np.float32),
+                             np.zeros(3))
+    return out
+
+
+def double(pts, pt_c2, seg, symmetric):
+    sa, sb, sg, sc = seg
+    out = np.zeros_like(pts)
+    velocity_at_points(pts, pt_c2, pts.shape[1], sa, sb, sg, sc, sg.size, symmetric, out,
+                       SCRATCH)
+    return out
+
+
+@pytest.fixture(scope="module")
+def sheet_targets():
+    """A rolled-up sheet of about 5e3 segments, its vertices as targets (their own cores)
+    and 300 points without cores in its box."""
+    seg, verts, vc2 = rolled_up_sheet(60, 40)
+    rng = np.random.default_rng(3)
+    lo, hi = verts.min(axis=1), verts.max(axis=1)
+    off = lo[:, None] + (hi - lo)[:, None] * rng.uniform(size=(3, 300))
+    pts = np.ascontiguousarray(np.hstack([verts, off]))
+    pc2 = np.concatenate([vc2, np.zeros(300)])
+    return seg, pts, pc2
+
+
+@pytest.mark.parametrize("symmetric", [0, 1])
+@pytest.mark.parametrize("shift", [0.0, 1000.0])
+def test_the_mixed_sum_is_the_double_sum_to_float32_rounding(sheet_targets, symmetric, shift):
+    """The roll-up's mixed-precision sum (float32 terms from the targets' centre, float64 over
+    blocks) against the double one on a rolled-up sheet: within 1e-5 of the largest velocity
+    (measured 1-2e-6, about ten float32 roundings), the images included, and as close with the
+    whole sheet moved 1 km downstream and up (in float32 there, without the shift to the
+    targets' centre, a coordinate's rounding of 6e-5 m is a few per cent of the 2.5 mm
+    cores)."""
+    seg, pts, pc2 = sheet_targets
+    move = np.array([shift, 0.0, shift])[:, None]
+    seg = (np.ascontiguousarray(seg[0] + move), np.ascontiguousarray(seg[1] + move),
+           seg[2], seg[3])
+    pts = np.ascontiguousarray(pts + move)
+    ref = double(pts, pc2, seg, symmetric)
+    err = np.abs(mixed(pts, pc2, seg, symmetric) - ref).max() / np.abs(ref).max()
+    assert err < 1e-5

@@ -128,6 +128,7 @@ def test_tethered_in_vacuum_reads_pure_inertia_with_zero_mean():
     ({"wake": {"shed_per_period": 30}}, "wake.shed_per_period"),
     ({"wake": {"far_sums_per_period": 30}}, "wake.far_sums_per_period"),
     ({"wake": {"near_periods": 0}}, "wake.near_periods"),
+    ({"wake": {"rollup_precision": "single"}}, "wake.rollup_precision"),
 ])
 def test_scene_errors(tmp_path, capsys, change, key):
     d = yaml.safe_load((SCENES / "tethered.yaml").read_text())
@@ -241,6 +242,29 @@ def test_multi_rate_far_wake_moves_the_tethered_loads_little():
         whole, multi = (t[:, cols.index(name)] for t in tables)
         assert np.abs(multi - whole).max() < 3e-3 * np.abs(whole).max(), name
         assert abs(multi.mean() - whole.mean()) < 1e-4 * np.abs(whole).mean(), name
+
+
+def test_the_mixed_precision_roll_up_moves_the_tethered_loads_by_float32_rounding():
+    """The roll-up's direct sum in mixed precision (the default) against the double sum, over
+    a tethered period at 200 steps a period after one of warm-up: lift, drag and pitching
+    moment within 1e-4 of their peaks and their means within 1e-6 (measured 4e-6, 1e-5,
+    8e-6 and 1e-7; at 1000 steps a period 4e-6, 7e-6, 7e-6 and 3e-8): the wake's
+    vertices move by the rounding of float32 and nothing amplifies it."""
+    tables = []
+    for precision in ("double", "mixed"):
+        sc = scene.load(SCENES / "tethered.yaml", {
+            "time": {"steps_per_period": 200, "periods": 1, "warmup_periods": 1},
+            "wake": {"rollup_precision": precision}})
+        assert sc.vortex.aero_options()["rollup_precision"] == precision
+        r = flight.run(sc)
+        assert r.error is None and r.summary["settings"]["rollup_precision"] == precision
+        tables.append(r.table)
+        cols = list(r.columns)
+    assert not np.array_equal(*tables)
+    for name in ("L", "D", "M"):
+        double, mixed = (t[:, cols.index(name)] for t in tables)
+        assert np.abs(mixed - double).max() < 1e-4 * np.abs(double).max(), name
+        assert abs(mixed.mean() - double.mean()) < 1e-6 * np.abs(double).mean(), name
 
 
 def test_far_sums_keep_their_default_rate_when_the_roll_up_is_refined():

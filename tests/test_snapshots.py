@@ -95,7 +95,9 @@ def test_the_wake_moves_with_the_snapshots_velocity(run):
 def test_the_field_kernel_gives_the_solvers_roll_up_velocity(run):
     """At a roll-up step the solver's induced velocity at each wake vertex (its own core
     included) is the field kernel's on the snapshot's lattice: the field and the roll-up
-    see the same vortex system with the same cores."""
+    see the same vortex system with the same cores (to the roll-up's mixed precision,
+    kernels/biot_savart.py: 1e-5 of the largest velocity; a core of another size moves it
+    by more than 1e-3)."""
     out, _, seen = run
     done = 0
     for _, path in snapshots.listing(out)[:-1]:
@@ -109,7 +111,7 @@ def test_the_field_kernel_gives_the_solvers_roll_up_velocity(run):
         u = field.velocity(lines.reshape(3, -1), field.segments(snap), True, c2)
         u_solver = solver["u_wake"][:, 1:] if solver["shed"] else solver["u_wake"]
         u_solver = u_solver[:, :n].reshape(3, -1)
-        assert np.max(np.abs(u - u_solver)) <= 1e-12 * np.max(np.abs(u_solver))
+        assert np.max(np.abs(u - u_solver)) <= 1e-5 * np.max(np.abs(u_solver))
         done += 1
     assert done >= 5
 

@@ -144,6 +144,10 @@ def test_in_vacuum_the_inertial_feedforward_follows_the_desired_motion_exactly()
 # --- with the air ---------------------------------------------------------------------------
 
 SHORT = {"time": {"steps_per_period": 200, "periods": 1, "warmup_periods": 1}}
+# two runs that should fly the same path, compared below float32's rounding: the roll-up in
+# double precision (in mixed, kernels/biot_savart.py, two runs whose wakes differ by rounding
+# differ by about 2.5e-7 of the loads, and the twist follows)
+DOUBLE = {"wake": {"rollup_precision": "double"}}
 
 
 def test_the_rigid_feedforward_reproduces_the_rigid_run(tmp_path):
@@ -152,11 +156,12 @@ def test_the_rigid_feedforward_reproduces_the_rigid_run(tmp_path):
     1e-6 N (and N m), theta within 1e-6 rad, both from a rigid run's folder and computed,
     over the period [0, T) the feedforward was taken from (at t = T it starts again from the
     torque at 0, and the rigid run, one warm-up period old, is not yet quite periodic)."""
-    rigid = api.run(_tethered(SHORT), outdir=tmp_path / "rigid")
+    short = scene.merge(SHORT, DOUBLE)
+    rigid = api.run(_tethered(short), outdir=tmp_path / "rigid")
     m = 200
     r = {k: v[:m] for k, v in _table(rigid).items()}
     for ff in ({"from": str(tmp_path / "rigid")}, "rigid"):
-        run = flight.run(_tethered(scene.merge(SHORT, {"torsion": {"feedforward": ff}})))
+        run = flight.run(_tethered(scene.merge(short, {"torsion": {"feedforward": ff}})))
         assert run.error is None
         t = {k: v[:m] for k, v in _table(run).items()}
         for k in ("L", "D", "M"):
@@ -229,7 +234,7 @@ def test_in_free_flight_the_rigid_feedforward_flies_the_rigid_run():
     within 1e-7 m and 1e-7 rad, the twist below 1e-7 rad (the iterations stop at 1e-6 of a
     step's change, and the two runs iterate different sets of coordinates: 1.6e-9 m after a
     period, growing with the flight's instability)."""
-    d = {"time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1}}
+    d = {"time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1}, **DOUBLE}
     sc = scene.load(SCENES / "free_flight.yaml", d)
     rigid = _table(flight.run(sc, coupling="strong"))
     run = flight.run(scene.load(SCENES / "free_flight.yaml", scene.merge(d, {"torsion": {

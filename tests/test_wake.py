@@ -16,15 +16,21 @@ def make(**wake):
     return sc, vl, X_W
 
 
-@pytest.mark.parametrize("shed_every,rollup_every", [(1, 1), (2, 2), (2, 1)])
-def test_material_vertices_move_with_the_local_velocity_at_second_order(shed_every, rollup_every):
+@pytest.mark.parametrize("shed_every,rollup_every,precision", [
+    (1, 1, "double"), (2, 2, "double"), (2, 1, "double"), (2, 1, "mixed")])
+def test_material_vertices_move_with_the_local_velocity_at_second_order(shed_every, rollup_every,
+                                                                         precision):
     """Every wake vertex moves over a step by dt (U + u(t_n + dt/2)), u the induced velocity of
     the whole lattice (wing, nascent row, wake, images) extrapolated linearly from its two
     latest roll-up evaluations (two-step Adams-Bashforth over the roll-up interval), where u
-    is computed here independently by the velocity query at the committed state, with each
-    vertex's own core. Catches a missing roll-up, a scaled one, one without the wing's
-    influence or without the images, and a first-order (Euler) integration."""
-    sc, vl, X_W = make(shed_every=shed_every, rollup_every=rollup_every)
+    is computed here independently by the velocity query at the committed state (float64),
+    with each vertex's own core: to 1e-9 of the step's largest induced displacement with
+    the roll-up's sum in double precision, to 1e-5 in mixed (kernels/biot_savart.py).
+    Catches a missing roll-up, a scaled one, one without the wing's influence or without
+    the images, and a first-order (Euler) integration."""
+    sc, vl, X_W = make(shed_every=shed_every, rollup_every=rollup_every,
+                       rollup_precision=precision)
+    tol = 1e-9 if precision == "double" else 1e-5
     m = rollup_every
     cur = None             # the last roll-up's velocities (3, lines, ns+1), and the one's before
     checked = 0
@@ -49,7 +55,7 @@ def test_material_vertices_move_with_the_local_velocity_at_second_order(shed_eve
         after = vl.wake_state()["lines"]
         assert after.shape == expect.shape
         scale = sc.dt * np.abs(cur).max()
-        np.testing.assert_allclose(after, expect, rtol=0, atol=1e-9 * scale)
+        np.testing.assert_allclose(after, expect, rtol=0, atol=tol * scale)
         checked += after.shape[1]
     assert checked > 50
     # the roll-up is not negligible: the induced displacement is a sizeable part of the motion
@@ -115,8 +121,9 @@ def test_the_shed_line_sits_at_the_centroid_of_what_left_the_trailing_edge(free)
     has travelled with the air relative to the edge (mainstream U, induced velocity u_TE,
     the edge's own velocity v_TE), and E sits at its centroid, plus the offset f dt of the
     newest (aero.py). u_TE is the velocity query at the trailing edge at the last roll-up
-    (every shedding here; zero for a prescribed wake), with the shed core."""
-    sc, vl, X_W = make(shed_every=4, free=free)
+    (every shedding here; zero for a prescribed wake), with the shed core (the roll-up's sum
+    in double precision, as the query's)."""
+    sc, vl, X_W = make(shed_every=4, free=free, rollup_precision="double")
     f = sc.shed_offset
     u_te = np.zeros((3, sc.ns + 1))
     checked = 0
@@ -358,16 +365,18 @@ def test_the_treecode_rolls_the_wake_up_as_the_direct_sum_does():
     """wake.method: tree replaces the roll-up's direct sum by the Barnes-Hut treecode
     (kernels/treecode.py): over a flapping run whose wake rolls up through its own starting
     vortex, the loads (which feel the roll-up through the wake's geometry) stay within 1e-5
-    of the direct sum's at the
+    of the direct double sum's at the
     default opening angle 0.3 (the treecode's velocity error is about 4e-5 of the largest
     velocity, and the loads feel it through the wake's positions only), and with theta = 0
     (every cluster opened: the same sum in another order) to 1e-11. Catches a treecode that
-    drops the images, the cores or a part of the lattice (the wing, the nascent row)."""
+    drops the images, the cores or a part of the lattice (the wing, the nascent row). The
+    direct sum in mixed precision (the default) stays within 1e-6 (measured 8e-9)."""
     wake = {"shed_every": 1, "core_radius": 0.02}
     over = {"time": {"dt": 0.02, "duration": 0.6}, "wing": {**BASE["wing"],
             "panels": {"chordwise": 4, "spanwise": 8}}}
     runs = {}
-    for name, extra in (("direct", {"method": "direct"}), ("tree", {"method": "tree"}),
+    for name, extra in (("direct", {"method": "direct", "rollup_precision": "double"}),
+                        ("mixed", {"method": "direct"}), ("tree", {"method": "tree"}),
                         ("tree0", {"method": "tree", "tree_theta": 0.0})):
         sc = scene.parse({**BASE, **over, "wake": {**BASE["wake"], **wake, **extra}})
         run = simulate.run_wing(sc)
@@ -379,6 +388,7 @@ def test_the_treecode_rolls_the_wake_up_as_the_direct_sum_does():
     err = lambda k: float(np.max(np.abs(runs[k] - ref)[:, lift] / scale[lift]))
     assert err("tree0") < 1e-11, err("tree0")
     assert 0.0 < err("tree") < 1e-5, err("tree")
+    assert 0.0 < err("mixed") < 1e-6, err("mixed")
 
 
 @pytest.mark.parametrize("extra,key", [({"method": "fmm"}, "wake.method"),
@@ -398,6 +408,8 @@ def test_auto_takes_the_tree_from_its_size_on_and_the_settings_agree(monkeypatch
     from taichi_flap.kernels import treecode
     assert scene.WAKE_METHODS == aero.WAKE_METHODS
     assert scene.TREE_THETA == treecode.THETA == aero.AeroConfig.tree_theta
+    assert scene.ROLLUP_PRECISIONS == aero.ROLLUP_PRECISIONS
+    assert scene.VortexModel.rollup_precision == aero.AeroConfig.rollup_precision
     sc = scene.parse({**BASE, "time": {"dt": 0.02, "duration": 0.2}})
     assert sc.vortex.summary()["wake_method"] == "auto"
     assert simulate.run_wing(sc).summary["settings"]["wake_method"] == "auto"

@@ -44,7 +44,10 @@ What it measures
    (shedding, free-wake roll-up, convection); the table splits it. The scene rolls the wake
    up every step (wake.rollup_every defaults to shed_every = 1): the lattice's velocity at
    every material wake vertex and at the trailing edge. The same is repeated with a
-   prescribed wake (wake: {free: false}), where advance has no roll-up. "BS evals"
+   prescribed wake (wake: {free: false}), where advance has no roll-up. The roll-up's
+   direct sum is in mixed precision (wake.rollup_precision's default, kernels/biot_savart.py);
+   on the 400-row lattice the section times it against the double sum and prints the
+   mixed sum's error against it. "BS evals"
    is the number of segment evaluations the part asks of the Biot-Savart kernel and
    "BS rate" that number over the part's time: near the rate of (a) in section 1, the part
    is bound by the kernel; well below it, by the rest (solve, small kernels, Python).
@@ -90,7 +93,7 @@ import taichi as ti  # noqa: E402
 
 from taichi_flap import scene as scene_mod  # noqa: E402
 from taichi_flap import simulate  # noqa: E402
-from taichi_flap.kernels import lattice  # noqa: E402
+from taichi_flap.kernels import fused, lattice  # noqa: E402
 from taichi_flap.kernels.biot_savart import (  # noqa: E402
     FOUR_PI_INV, SCRATCH_SHAPE, segment_velocity, velocity_at_points)
 
@@ -403,15 +406,49 @@ def bench_step(free, rows, n_timed):
         if vl.n_rows != rows:
             raise RuntimeError(f"wake holds {vl.n_rows} rows, expected {rows}")
     ev, adv = step_evals(vl)
+    precision = rollup_precisions(vl) if free else None
     tot = np.array(t_place) + np.array(t_eval) + np.array(t_adv)
     return dict(free=free, rows=rows, n_timed=n_timed, n_ramp=n_ramp, t_ramp=t_ramp,
                 place=float(np.median(t_place)), eval=float(np.median(t_eval)),
                 adv=float(np.median(t_adv)), step=float(np.median(tot)), step_min=float(tot.min()),
                 step_max=float(tot.max()), ev=ev, adv_evals=adv, nc=vl.nc, ns=vl.ns,
-                rollup_every=vl.rollup_every,
+                rollup_every=vl.rollup_every, precision=precision,
                 cl=float(res.force[2] / (0.5 * sc.density * sc.speed ** 2
                                          * 2.0 * sc.planform.half_area)),
                 steps_total=n, dt=dt)
+
+
+def rollup_precisions(vl, repeats=3):
+    """The roll-up's direct sum on the lattice as it stands (the last committed state, at its
+    last roll-up's targets) in mixed and in double precision (fused.lattice_velocity_mixed
+    and fused.lattice_velocity, plain calls): best seconds of each and the mixed sum's
+    max |u_mixed - u_double| / max |u_double|."""
+    m = vl.ns + 1
+    res = vl.last
+    n_pts = vl.n_rows * m + m
+    r1 = vl.nc + 1 + vl.n_rows
+    pts = np.ascontiguousarray(vl.rollup_pts[:, :n_pts])
+    c2 = np.ascontiguousarray(vl.rollup_c2[:n_pts])
+    n_seg = lattice.segment_count(r1, vl.ns)
+    scratch32 = [np.zeros((4, n_pts), np.float32), np.zeros((8, n_seg), np.float32),
+                 np.zeros(3)]
+    out = {}
+    seconds = {}
+    for name in ("double", "mixed"):
+        u = np.zeros((3, n_pts))
+        args = [res.ring, res.gamma, res.shed_line, vl.wake_lines, vl.wake_gamma,
+                vl._current_line_c2(res), 0, r1, pts, c2, n_pts, vl.sym, vl.seg_a, vl.seg_b,
+                vl.seg_g, vl.seg_c2, u, vl.partial]
+        kernel = fused.lattice_velocity
+        if name == "mixed":
+            args += scratch32
+            kernel = fused.lattice_velocity_mixed
+        kernel(*args)                   # compiled for these arguments' types first
+        seconds[name] = best_of(lambda: kernel(*args), repeats)
+        out[name] = u
+    err = np.abs(out["mixed"] - out["double"]).max() / np.abs(out["double"]).max()
+    return dict(points=n_pts, segments=n_seg, double=seconds["double"], mixed=seconds["mixed"],
+                error=float(err))
 
 
 def print_steps(results):
@@ -448,6 +485,12 @@ def print_steps(results):
         print()
         ratio = results[0]["step"] / results[1]["step"]
         print(f"free / prescribed wake time per step: {ratio:.1f}")
+    p = r0.get("precision")
+    if p:
+        print(f"the roll-up's sum at {r0['rows']} rows ({p['points']} targets x {p['segments']} "
+              f"segments, images included), best of 3: mixed precision {p['mixed']:.4f} s, "
+              f"double {p['double']:.4f} s (double / mixed {p['double'] / p['mixed']:.2f}); "
+              f"max |u_mixed - u_double| / max |u_double| = {p['error']:.1e}")
 
 
 # ---------------------------------------------------------------------- 3. pictures
@@ -588,6 +631,9 @@ def main(argv=None):
          f"(sym=1: {bs['diff_s'][0]:.2e})"),
         (f"AR 8 free wake, {rows} rows",
          f"{fr['step']:.4f} s/step (evaluate {fr['eval']:.4f}, advance {fr['adv']:.4f})"),
+        (f"AR 8 roll-up sum, {rows} rows",
+         f"mixed precision {fr['precision']['mixed']:.4f} s, double "
+         f"{fr['precision']['double']:.4f} s; error {fr['precision']['error']:.1e}"),
         (f"AR 8 prescribed wake, {rows} rows",
          f"{pr['step']:.4f} s/step (evaluate {pr['eval']:.4f}, advance {pr['adv']:.4f})"),
         ("Fig. 6 field (paper's density)",

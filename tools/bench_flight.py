@@ -24,7 +24,8 @@ for the butterfly's 40 panels, its solve inside, a launch bound once by kernels/
 so nearly all of it is the kernel's own work; before_solve and after_solve for a larger
 wing, plain calls with Taichi's handling of their arguments), the LAPACK solves
 (the multibody model's small ones only, for a small wing), the rest of VortexLattice.evaluate, the roll-up's launch
-(fused.lattice_velocity, bound too, or the treecode) and the rest of VortexLattice._rollup, the rest of
+(fused.lattice_velocity_mixed, or lattice_velocity in double precision, bound too, or the
+treecode) and the rest of VortexLattice._rollup, the rest of
 VortexLattice.advance (shedding, the wake's convection), the multibody model and the rest
 (the flight loop, kinematics, recording). The targets (issue 10, on the project's quiet
 2-core reference machine) are <= 0.3 s a period tethered and <= 0.6 s in free flight;
@@ -138,7 +139,7 @@ def main():
 EVAL_LAUNCHES = "Taichi launches of the evaluations (evaluate_small or before/after_solve)"
 LAPACK = "LAPACK solves (np.linalg.solve)"
 EVAL_REST = "VortexLattice.evaluate, the rest (Python, NumPy)"
-ROLLUP_LAUNCH = "roll-up launch (fused.lattice_velocity or the treecode)"
+ROLLUP_LAUNCH = "roll-up launch (fused.lattice_velocity(_mixed) or the treecode)"
 ROLLUP_REST = "roll-up, the rest of VortexLattice._rollup (NumPy)"
 ADVANCE_REST = "VortexLattice.advance, the rest (shedding, convection)"
 MULTIBODY = "multibody (taichi_flap/multibody.py)"
@@ -159,7 +160,7 @@ def breakdown(sc) -> tuple[dict, dict]:
                for n in ("evaluate_small", "before_solve", "after_solve")]
     targets += [(aero.np.linalg, "solve", LAPACK)]   # multibody's 3 x 3 (free flight) too
     targets += [(VL, "evaluate", EVAL_REST)]
-    targets += [(fused, "lattice_velocity", ROLLUP_LAUNCH)]
+    targets += [(fused, n, ROLLUP_LAUNCH) for n in ("lattice_velocity", "lattice_velocity_mixed")]
     from taichi_flap.kernels import treecode
     targets += [(treecode.SegmentTree, "velocity", ROLLUP_LAUNCH)]
     targets += [(VL, "_rollup", ROLLUP_REST)]
@@ -172,11 +173,12 @@ def breakdown(sc) -> tuple[dict, dict]:
     except ImportError:     # a version before them
         pass
     else:                   # (a bound kernel must stay unwrapped)
-        bound = ("evaluate_small", "lattice_velocity")
+        bound = ("evaluate_small", "lattice_velocity", "lattice_velocity_mixed")
+        rollups = [getattr(fused, n) for n in bound[1:] if hasattr(fused, n)]
         targets = [t for t in targets if not (t[0] is fused and t[1] in bound)]
         targets += [(prepared.Prepared, "__call__",
                      lambda self, *a, **k: ROLLUP_LAUNCH
-                     if self._kernel is fused.lattice_velocity else EVAL_LAUNCHES)]
+                     if self._kernel in rollups else EVAL_LAUNCHES)]
     targets = [t for t in targets if hasattr(t[0], t[1])]
     saved = [(mod, name, getattr(mod, name)) for mod, name, _ in targets]
     keys = [EVAL_LAUNCHES, LAPACK, EVAL_REST, ROLLUP_LAUNCH, ROLLUP_REST, ADVANCE_REST,
