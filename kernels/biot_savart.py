@@ -41,7 +41,7 @@ float32's rounding of the coordinates, 2^-24 of their distance from the centre, 
 a pair's separation: largest for the closest pairs, a vertex and its own line's segments a
 core apart, so it grows with the wake's extent over its cores (measured: about 1e-6 of the
 largest velocity on the butterfly's two-period wake and on a rolled-up sheet,
-tests/test_biot_savart.py; 4e-5 on the AR 8 start's wake of 200 rows, 12.5 chords long with
+tests/test_biot_savart.py; 3.4e-5 on the AR 8 start's wake of 400 rows, 25 chords long with
 cores of 0.01 chords, tools/bench.py: the treecode's error at its default angle). A far
 pair's difference of two similar terms loses the digits of its distance over its length,
 in a contribution that falls off as the square of that ratio. The wing's own sums (its
@@ -66,8 +66,10 @@ FEW_POINTS = PARALLEL_ITEMS      # below this many points the segments are chunk
 # the chunk sums: n_chunk * n_pts <= ceil(PARALLEL_ITEMS / n_pts) * n_pts
 # < PARALLEL_ITEMS + n_pts <= PARALLEL_ITEMS + FEW_POINTS
 SCRATCH_SHAPE = (3, PARALLEL_ITEMS + FEW_POINTS)
-# segments summed in float32 before the float64 sum (module docstring): the float32 sum's
-# rounding grows with its length, and 64 keeps it near that of one evaluation
+# segments summed in float32 before the float64 sum (module docstring): a guard for long
+# sums at one target, whose float32 rounding grows with their length; measured, the
+# coordinates' rounding dominates (4e4 segments in one chunk: 1.91e-5 of the largest
+# velocity with the blocks, 2.05e-5 in one float32 sum)
 MIXED_BLOCK = 64
 # the float32 guard against 0/0 (the double sum's 1e-300 is below float32's range); the
 # smallest denominator of a scene, s1 s2 d2 |r0|^2 at a vertex on its own segment's end with
@@ -82,7 +84,8 @@ def segment_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, d2, tiny=1e-300):
 
     Units: lengths in m, g in m^2/s, d2 in m^2; result in m/s, without the 1/(4 pi) factor
     (callers apply it once per sum). In the precision of its arguments: tiny, the guard of
-    the denominator, of that precision too (TINY_F32 in float32).
+    the denominator, of that precision too (a float32 caller passes TINY_F32: the default is
+    a float64 constant, which would take the division to float64).
     """
     r1x = px - ax
     r1y = py - ay
@@ -151,9 +154,10 @@ def segment_sum(px, py, pz, pc2, seg_a: ti.template(), seg_b: ti.template(),
 
 @ti.func
 def segment_sum_mixed(i, pts32: ti.template(), seg32: ti.template(), j0, j1, symmetric):
-    """segment_sum at target i over the float32 tables of to_mixed (module docstring): each
+    """segment_sum at target i over segments j0..j1-1 (and images when symmetric != 0) of the
+    float32 tables of to_mixed, pts32 (4, n) and seg32 (8, m) (module docstring): each
     evaluation float32, summed in float32 over blocks of MIXED_BLOCK segments and in float64
-    over the blocks; returns the float64 sum."""
+    over the blocks; returns the float64 sum without the 1/(4 pi) factor."""
     px = pts32[0, i]
     py = pts32[1, i]
     pz = pts32[2, i]
@@ -192,38 +196,44 @@ def segment_sum_mixed(i, pts32: ti.template(), seg32: ti.template(), j0, j1, sym
 @ti.func
 def to_mixed(pts: ti.template(), pt_c2: ti.template(), n_pts, seg_a: ti.template(),
              seg_b: ti.template(), seg_g: ti.template(), seg_c2: ti.template(), n_seg,
-             pts32: ti.template(), seg32: ti.template(), origin: ti.template()):
+             pts32: ti.template(), seg32: ti.template(), box: ti.template()):
     """The float32 tables of a mixed-precision sum: the targets pts[:, :n_pts] and their
     cores pt_c2 into pts32 (4, >= n_pts): x, y, z, core; the segments 0..n_seg-1 into seg32
-    (8, >= n_seg): a, b, strength, core; all from origin (3,), m: the targets' bounding-box
-    centre in x and z, the mirror plane in y (module docstring). Loops to be called at a
-    kernel's top level."""
-    ti.loop_config(serialize=True)      # a reduction over a few hundred to thousand points
-    for _ in range(1):
-        lo_x = pts[0, 0]
-        hi_x = pts[0, 0]
-        lo_z = pts[2, 0]
-        hi_z = pts[2, 0]
-        for i in range(n_pts):
-            lo_x = ti.min(lo_x, pts[0, i])
-            hi_x = ti.max(hi_x, pts[0, i])
-            lo_z = ti.min(lo_z, pts[2, i])
-            hi_z = ti.max(hi_z, pts[2, i])
-        origin[0] = 0.5 * (lo_x + hi_x)
-        origin[1] = 0.0
-        origin[2] = 0.5 * (lo_z + hi_z)
+    (8, >= n_seg): a, b, strength, core; x and z from the centre of the targets' bounding box
+    (box (4,): its x and z ranges, m), y from the mirror plane (module docstring). Loops to
+    be called at a kernel's top level."""
     ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
+    for k in range(2):
+        box[2 * k] = 1e300
+        box[2 * k + 1] = -1e300
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)
+    for i in range(n_pts):
+        for k in ti.static(range(2)):
+            ti.atomic_min(box[2 * k], pts[2 * k, i])
+            ti.atomic_max(box[2 * k + 1], pts[2 * k, i])
+    ti.loop_config(serialize=settings.SERIAL_LIGHT)
     for i in range(n_pts):
         for k in ti.static(range(3)):
-            pts32[k, i] = ti.f32(pts[k, i] - origin[k])
+            pts32[k, i] = ti.f32(pts[k, i] - _box_centre(box, k))
         pts32[3, i] = ti.f32(pt_c2[i])
     ti.loop_config(serialize=settings.SERIAL_LIGHT)
     for j in range(n_seg):
         for k in ti.static(range(3)):
-            seg32[k, j] = ti.f32(seg_a[k, j] - origin[k])
-            seg32[3 + k, j] = ti.f32(seg_b[k, j] - origin[k])
+            o = _box_centre(box, k)
+            seg32[k, j] = ti.f32(seg_a[k, j] - o)
+            seg32[3 + k, j] = ti.f32(seg_b[k, j] - o)
         seg32[6, j] = ti.f32(seg_g[j])
         seg32[7, j] = ti.f32(seg_c2[j])
+
+
+@ti.func
+def _box_centre(box: ti.template(), k: ti.template()):
+    """The origin's coordinate k of to_mixed: the box's centre in x (k = 0) and z (k = 2),
+    0 in y."""
+    o = 0.0
+    if ti.static(k != 1):
+        o = 0.5 * (box[k] + box[k + 1])
+    return o
 
 
 @ti.func
@@ -367,9 +377,9 @@ def velocity_at_points(
 def velocity_at_points_mixed(
     pts: F64_2, pt_c2: F64_1, n_pts: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1,
     seg_c2: F64_1, n_seg: ti.i32, symmetric: ti.i32, out: F64_2, partial: F64_2,
-    pts32: F32_2, seg32: F32_2, origin: F64_1,
+    pts32: F32_2, seg32: F32_2, box: F64_1,
 ):
     """velocity_at_points in mixed precision (module docstring), through the float32 tables
-    pts32 (4, >= n_pts) and seg32 (8, >= n_seg) from origin (3,) (to_mixed)."""
-    to_mixed(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, n_seg, pts32, seg32, origin)
+    pts32 (4, >= n_pts) and seg32 (8, >= n_seg) and the scratch box (4,) of to_mixed."""
+    to_mixed(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, n_seg, pts32, seg32, box)
     mixed_velocity_loops(pts32, n_pts, seg32, n_seg, symmetric, out, partial)

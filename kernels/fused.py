@@ -298,14 +298,14 @@ def lattice_velocity_mixed(
     ring: F64_3, gamma: F64_1, shed_line: F64_2, wake_lines: F64_3, wake_gamma: F64_2,
     line_c2: F64_1, r0: ti.i32, r1: ti.i32, pts: F64_2, pt_c2: F64_1, n_pts: ti.i32,
     symmetric: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1, out: F64_2,
-    partial: F64_2, pts32: F32_2, seg32: F32_2, origin: F64_1,
+    partial: F64_2, pts32: F32_2, seg32: F32_2, box: F64_1,
 ):
     """lattice_velocity in mixed precision (kernels/biot_savart.py): the segments built in
     float64, then copied with the targets to the float32 tables pts32 (4, >= n_pts) and
-    seg32 (8, >= n_seg) from origin (3,) and summed there; out (3, >= n_pts) in float64,
-    m/s. For a wake's roll-up."""
+    seg32 (8, >= n_seg) (box (4,): to_mixed's scratch) and summed there; out (3, >= n_pts)
+    in float64, m/s. For a wake's roll-up."""
     segment_loops(ring, gamma, shed_line, wake_lines, wake_gamma, line_c2, r0, r1, 0, seg_a,
                   seg_b, seg_g, seg_c2)
     n_seg = rows_segment_count(r1 - r0, ring.shape[2] - 1)
-    to_mixed(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, n_seg, pts32, seg32, origin)
+    to_mixed(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, n_seg, pts32, seg32, box)
     mixed_velocity_loops(pts32, n_pts, seg32, n_seg, symmetric, out, partial)

@@ -61,8 +61,9 @@ its opening angle 0.3 (tests/test_treecode.py); the wake's velocity at the wing'
 direct sum. With "auto" a growing wake changes method when it crosses the size, a change of
 the roll-up's velocity of the order of the tree's error. The direct sum is by default in
 mixed precision (``rollup_precision`` "mixed": float32 terms, float64 sums,
-kernels/biot_savart.py), twice as fast as in double at about 1e-6 of the largest velocity;
-everything else here, the treecode included, is float64.
+kernels/biot_savart.py), twice as fast as in double at about 1e-6 of the largest velocity
+on the butterfly's wake (more on a wake long against its cores: 3.4e-5 on the AR 8 start's
+400 rows); everything else here, the treecode included, is float64.
 
 The wake's velocity at the wing's own points (collocation points and midpoints) is most of an
 evaluation's work. With ``far_every`` k > 1 it is a multi-rate sum: the newest ``near_rows``
@@ -115,12 +116,13 @@ PARALLEL_SELF_SUM = 200_000
 SMALL_SOLVE = 64
 # segments of the whole lattice from which method "auto" rolls the wake up with the treecode:
 # tools/bench_tree.py measured the direct sum 0.94 x the tree's time at 1e4 segments and
-# 1.52 x at 2e4 (a rolled-up sheet, targets at its vertices, theta 0.3; 5.53 x at 1e5), and
-# the mixed-precision direct sum (the default) 0.61 x at 1e4, 1.01 x at 2e4 (another machine)
+# 1.52 x at 2e4 (a rolled-up sheet, targets at its vertices, theta 0.3; 5.53 x at 1e5;
+# 2026-12-16, a Xeon), and on an EPYC (2026-12-17) the mixed-precision direct sum (the
+# default) 0.61 x at 1e4 and 1.01 x at 2e4, the double one 1.13 x and 1.93 x
 TREE_MIN_SEGMENTS = 20_000
 WAKE_METHODS = ("auto", "direct", "tree")
 # the roll-up's direct sum in float32 with float64 sums over blocks (kernels/biot_savart.py:
-# twice as fast, about 1e-6 of the velocity), or in float64 throughout
+# twice as fast, about 1e-6 of the largest velocity on the butterfly's wake), or in float64
 ROLLUP_PRECISIONS = ("mixed", "double")
 # Squire's constant in the growth of a viscous vortex core, r^2 = r0^2 + 4 alpha delta nu t
 # (Squire 1965; alpha from the Lamb-Oseen vortex, whose peak velocity is at 1.12091 sqrt(4 nu t))
@@ -375,7 +377,7 @@ class VortexLattice:
             # the float32 tables of the targets and of the whole lattice's segments
             n_seg = lattice.segment_count(nc + 1 + self.cap, ns)
             args += [np.zeros((4, self.rollup_pts.shape[1]), np.float32),
-                     np.zeros((8, n_seg), np.float32), np.zeros(3)]
+                     np.zeros((8, n_seg), np.float32), np.zeros(4)]
             kernel = fused.lattice_velocity_mixed
         b.launch = prepared.Prepared(kernel, *args)
         self._roll = b

@@ -379,7 +379,7 @@ def mixed(pts, pt_c2, seg, symmetric):
     out = np.zeros_like(pts)
     velocity_at_points_mixed(pts, pt_c2, n, sa, sb, sg, sc, m, symmetric, out, SCRATCH,
                              np.zeros((4, n), np.float32), np.zeros((8, m), np.float32),
-                             np.zeros(3))
+                             np.zeros(4))
     return out
 
 
@@ -393,31 +393,37 @@ def double(pts, pt_c2, seg, symmetric):
 
 @pytest.fixture(scope="module")
 def sheet_targets():
-    """A rolled-up sheet of about 5e3 segments, its vertices as targets (their own cores)
-    and 300 points without cores in its box."""
+    """A rolled-up sheet of about 5e3 segments, its 2501 vertices as targets (their own
+    cores) and 1700 points without cores in its box: the first 300 of those with the
+    vertices take the chunked sum, all of them (4201, from FEW_POINTS on) the unchunked one."""
     seg, verts, vc2 = rolled_up_sheet(60, 40)
     rng = np.random.default_rng(3)
     lo, hi = verts.min(axis=1), verts.max(axis=1)
-    off = lo[:, None] + (hi - lo)[:, None] * rng.uniform(size=(3, 300))
+    off = lo[:, None] + (hi - lo)[:, None] * rng.uniform(size=(3, 1700))
     pts = np.ascontiguousarray(np.hstack([verts, off]))
-    pc2 = np.concatenate([vc2, np.zeros(300)])
-    return seg, pts, pc2
+    pc2 = np.concatenate([vc2, np.zeros(1700)])
+    return seg, pts, pc2, verts.shape[1]
 
 
 @pytest.mark.parametrize("symmetric", [0, 1])
 @pytest.mark.parametrize("shift", [0.0, 1000.0])
-def test_the_mixed_sum_is_the_double_sum_to_float32_rounding(sheet_targets, symmetric, shift):
+@pytest.mark.parametrize("off", [300, 1700])
+def test_the_mixed_sum_is_the_double_sum_to_float32_rounding(sheet_targets, symmetric, shift,
+                                                             off):
     """The roll-up's mixed-precision sum (float32 terms from the targets' centre, float64 over
-    blocks) against the double one on a rolled-up sheet: within 1e-5 of the largest velocity
-    (measured 1-2e-6, about ten float32 roundings), the images included, and as close with the
-    whole sheet moved 1 km downstream and up (in float32 there, without the shift to the
-    targets' centre, a coordinate's rounding of 6e-5 m is a few per cent of the 2.5 mm
-    cores)."""
-    seg, pts, pc2 = sheet_targets
+    blocks) against the double one on a rolled-up sheet, chunked and not: within 1e-5 of the
+    largest velocity (measured 1-2e-6, about ten float32 roundings) and not within 1e-9 (it
+    is float32), the images included, and as close with the whole sheet moved 1 km
+    downstream and up (in float32 there, without the shift to the targets' centre, a
+    coordinate's rounding of 6e-5 m is a few per cent of the 2.5 mm cores)."""
+    seg, pts, pc2, nv = sheet_targets
+    n = nv + off
+    assert (n < FEW_POINTS) == (off == 300)
     move = np.array([shift, 0.0, shift])[:, None]
     seg = (np.ascontiguousarray(seg[0] + move), np.ascontiguousarray(seg[1] + move),
            seg[2], seg[3])
-    pts = np.ascontiguousarray(pts + move)
+    pts = np.ascontiguousarray(pts[:, :n] + move)
+    pc2 = np.ascontiguousarray(pc2[:n])
     ref = double(pts, pc2, seg, symmetric)
     err = np.abs(mixed(pts, pc2, seg, symmetric) - ref).max() / np.abs(ref).max()
-    assert err < 1e-5
+    assert 1e-9 < err < 1e-5

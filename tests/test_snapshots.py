@@ -12,8 +12,10 @@ pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
 SCENE = "scenes/tethered.yaml"
 # a coarse tethered butterfly: 100 steps a period, one warm-up period, one recorded; a
-# snapshot every 10 steps, ParaView files, a Fig. 6 field at mid-downstroke
+# snapshot every 10 steps, ParaView files, a Fig. 6 field at mid-downstroke; the roll-up in
+# double precision, so that its velocity is the field kernel's to rounding (below)
 COARSE = {"time": {"steps_per_period": 100, "warmup_periods": 1, "periods": 1},
+          "wake": {"rollup_precision": "double"},
           "output": {"snapshots": {"every": 0.0096}, "vtk": True,
                      "field": {"plane": "xz", "y": [-0.12, 0.0], "slices": 3,
                                "spacing": 0.008, "times": [0.048]}}}
@@ -95,9 +97,8 @@ def test_the_wake_moves_with_the_snapshots_velocity(run):
 def test_the_field_kernel_gives_the_solvers_roll_up_velocity(run):
     """At a roll-up step the solver's induced velocity at each wake vertex (its own core
     included) is the field kernel's on the snapshot's lattice: the field and the roll-up
-    see the same vortex system with the same cores (to the roll-up's mixed precision,
-    kernels/biot_savart.py: 1e-5 of the largest velocity; a core of another size moves it
-    by more than 1e-3)."""
+    see the same vortex system with the same cores (the run's roll-up in double precision,
+    as the field's)."""
     out, _, seen = run
     done = 0
     for _, path in snapshots.listing(out)[:-1]:
@@ -111,7 +112,7 @@ def test_the_field_kernel_gives_the_solvers_roll_up_velocity(run):
         u = field.velocity(lines.reshape(3, -1), field.segments(snap), True, c2)
         u_solver = solver["u_wake"][:, 1:] if solver["shed"] else solver["u_wake"]
         u_solver = u_solver[:, :n].reshape(3, -1)
-        assert np.max(np.abs(u - u_solver)) <= 1e-5 * np.max(np.abs(u_solver))
+        assert np.max(np.abs(u - u_solver)) <= 1e-12 * np.max(np.abs(u_solver))
         done += 1
     assert done >= 5
 

@@ -431,7 +431,7 @@ def rollup_precisions(vl, repeats=3):
     c2 = np.ascontiguousarray(vl.rollup_c2[:n_pts])
     n_seg = lattice.segment_count(r1, vl.ns)
     scratch32 = [np.zeros((4, n_pts), np.float32), np.zeros((8, n_seg), np.float32),
-                 np.zeros(3)]
+                 np.zeros(4)]
     out = {}
     seconds = {}
     for name in ("double", "mixed"):
