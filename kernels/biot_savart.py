@@ -47,6 +47,7 @@ pair's difference of two similar terms loses the digits of its distance over its
 in a contribution that falls off as the square of that ratio. The wing's own sums (its
 influence matrix, its loads, the wake at its points) are double throughout.
 """
+import numpy as np
 import taichi as ti
 
 from . import F32_2, F64_1, F64_2, settings
@@ -371,6 +372,14 @@ def velocity_at_points(
     """
     velocity_loops(pts, pt_c2, n_pts, seg_a, seg_b, seg_g, seg_c2, 0, n_seg, symmetric, out,
                    partial)
+
+
+def mixed_scratch(n_pts: int, n_seg: int) -> list:
+    """The arrays a mixed-precision sum at up to n_pts targets over up to n_seg segments
+    copies its tables to (to_mixed): pts32 (4, n_pts) and seg32 (8, n_seg) in float32, box
+    (4,) in float64: the trailing arguments of velocity_at_points_mixed and
+    fused.lattice_velocity_mixed."""
+    return [np.zeros((4, n_pts), np.float32), np.zeros((8, n_seg), np.float32), np.zeros(4)]
 
 
 @ti.kernel

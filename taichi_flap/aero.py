@@ -376,8 +376,7 @@ class VortexLattice:
         if self.cfg.rollup_precision == "mixed":
             # the float32 tables of the targets and of the whole lattice's segments
             n_seg = lattice.segment_count(nc + 1 + self.cap, ns)
-            args += [np.zeros((4, self.rollup_pts.shape[1]), np.float32),
-                     np.zeros((8, n_seg), np.float32), np.zeros(4)]
+            args += biot_savart.mixed_scratch(self.rollup_pts.shape[1], n_seg)
             kernel = fused.lattice_velocity_mixed
         b.launch = prepared.Prepared(kernel, *args)
         self._roll = b

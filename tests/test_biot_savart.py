@@ -368,7 +368,7 @@ def test_the_chunk_scratch_holds_the_largest_chunked_sum():
 
 
 # ---------------------------------------------------------------- mixed precision (roll-up)
-from taichi_flap.kernels.biot_savart import velocity_at_points_mixed  # noqa: E402
+from taichi_flap.kernels.biot_savart import mixed_scratch, velocity_at_points_mixed  # noqa: E402
 
 from sheets import rolled_up_sheet  # noqa: E402
 
@@ -378,8 +378,7 @@ def mixed(pts, pt_c2, seg, symmetric):
     n, m = pts.shape[1], sg.size
     out = np.zeros_like(pts)
     velocity_at_points_mixed(pts, pt_c2, n, sa, sb, sg, sc, m, symmetric, out, SCRATCH,
-                             np.zeros((4, n), np.float32), np.zeros((8, m), np.float32),
-                             np.zeros(4))
+                             *mixed_scratch(n, m))
     return out
 
 

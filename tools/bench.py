@@ -95,7 +95,7 @@ from taichi_flap import scene as scene_mod  # noqa: E402
 from taichi_flap import simulate  # noqa: E402
 from taichi_flap.kernels import fused, lattice  # noqa: E402
 from taichi_flap.kernels.biot_savart import (  # noqa: E402
-    FOUR_PI_INV, SCRATCH_SHAPE, segment_velocity, velocity_at_points)
+    FOUR_PI_INV, mixed_scratch, SCRATCH_SHAPE, segment_velocity, velocity_at_points)
 
 SCRATCH = np.zeros(SCRATCH_SHAPE)  # the kernel's chunk sums
 
@@ -430,8 +430,7 @@ def rollup_precisions(vl, repeats=3):
     pts = np.ascontiguousarray(vl.rollup_pts[:, :n_pts])
     c2 = np.ascontiguousarray(vl.rollup_c2[:n_pts])
     n_seg = lattice.segment_count(r1, vl.ns)
-    scratch32 = [np.zeros((4, n_pts), np.float32), np.zeros((8, n_seg), np.float32),
-                 np.zeros(4)]
+    scratch32 = mixed_scratch(n_pts, n_seg)
     out = {}
     seconds = {}
     for name in ("double", "mixed"):

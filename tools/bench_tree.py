@@ -57,7 +57,7 @@ def run(n_seg, tree, theta, repeats, sym=1, direct_repeats=None):
                                         SCRATCH)
     f_t = lambda: tree.velocity(pts, pc2, n, sa, sb, sg, sc, m, sym, vt, theta)  # noqa: E731
     vm = np.zeros((3, n))
-    t32 = (np.zeros((4, n), np.float32), np.zeros((8, m), np.float32), np.zeros(4))
+    t32 = bs.mixed_scratch(n, m)
     f_m = lambda: bs.velocity_at_points_mixed(pts, pc2, n, sa, sb, sg, sc, m, sym, vm,  # noqa: E731
                                               SCRATCH, *t32)
     f_d()
