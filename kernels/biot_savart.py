@@ -41,7 +41,7 @@ float32's rounding of the coordinates, 2^-24 of their distance from the centre, 
 a pair's separation: largest for the closest pairs, a vertex and its own line's segments a
 core apart, so it grows with the wake's extent over its cores (measured: about 1e-6 of the
 largest velocity on the butterfly's two-period wake and on a rolled-up sheet,
-tests/test_biot_savart.py; 3.4e-5 on the AR 8 start's wake of 400 rows, 25 chords long with
+tests/test_biot_savart.py; 3e-5 on the AR 8 start's wake of 400 rows, 25 chords long with
 cores of 0.01 chords, tools/bench.py: the treecode's error at its default angle). A far
 pair's difference of two similar terms loses the digits of its distance over its length,
 in a contribution that falls off as the square of that ratio. The wing's own sums (its

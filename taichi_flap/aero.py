@@ -62,7 +62,7 @@ direct sum. With "auto" a growing wake changes method when it crosses the size, 
 the roll-up's velocity of the order of the tree's error. The direct sum is by default in
 mixed precision (``rollup_precision`` "mixed": float32 terms, float64 sums,
 kernels/biot_savart.py), twice as fast as in double at about 1e-6 of the largest velocity
-on the butterfly's wake (more on a wake long against its cores: 3.4e-5 on the AR 8 start's
+on the butterfly's wake (more on a wake long against its cores: 3e-5 on the AR 8 start's
 400 rows); everything else here, the treecode included, is float64.
 
 The wake's velocity at the wing's own points (collocation points and midpoints) is most of an
