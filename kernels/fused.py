@@ -161,7 +161,7 @@ def before_solve(
 @ti.func
 def _after_loops(X: ti.template(), lift: ti.template(), ring: ti.template(),
                  gamma: ti.template(), gamma_prev: ti.template(), v_inf: ti.template(),
-                 symmetric, rho, dt, normal_only,
+                 symmetric, rho, dt, load_model,
                  pts: ti.template(), pts_d: ti.template(), normal: ti.template(),
                  area: ti.template(), seg_a: ti.template(), seg_b: ti.template(),
                  seg_g: ti.template(), seg_c2: ti.template(), u: ti.template(),
@@ -175,22 +175,22 @@ def _after_loops(X: ti.template(), lift: ti.template(), ring: ti.template(),
     add_velocity_loop(pts, npan, pts.shape[1], seg_a, seg_b, seg_g, seg_c2, 0, n_block,
                       symmetric, u, parallel)
     load_loop(X, lift, ring, pts, pts_d, u, npan, v_inf, gamma, gamma_prev, normal, area, rho,
-              dt, normal_only, force, moment)
+              dt, load_model, symmetric, force, moment)
 
 
 @ti.kernel
 def after_solve(
     X: F64_3, lift: F64_2, ring: F64_3, gamma: F64_1, gamma_prev: F64_1, v_inf: F64_1,
-    symmetric: ti.i32, rho: ti.f64, dt: ti.f64, normal_only: ti.i32, pts: F64_2, pts_d: F64_2, normal: F64_2,
+    symmetric: ti.i32, rho: ti.f64, dt: ti.f64, load_model: ti.i32, pts: F64_2, pts_d: F64_2, normal: F64_2,
     area: F64_1, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1, u: F64_2,
     force: F64_2, moment: F64_2, parallel: ti.template(),
 ):
     """The loads of the solved circulation gamma (npan,): the wing block's strengths, its
     velocity added at the midpoints (u then holds the whole lattice's velocity there), and the
-    per-panel force and moment about the origin (3, npan) (kernels/loads.py; normal_only:
-    the normal load model). parallel: run the midpoint sum as a parallel loop (for a large
+    per-panel force and moment about the origin (3, npan) (kernels/loads.py; load_model:
+    its model). parallel: run the midpoint sum as a parallel loop (for a large
     wing) rather than in one thread."""
-    _after_loops(X, lift, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, normal_only, pts,
+    _after_loops(X, lift, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, load_model, pts,
                  pts_d, normal, area, seg_a, seg_b, seg_g, seg_c2, u, force, moment, parallel)
 
 
@@ -257,7 +257,7 @@ def evaluate_small(
     normal: F64_2, area: F64_1, gamma_prev: F64_1, wake_lines: F64_3, wake_gamma: F64_2,
     line_c2: F64_1, n_rows: ti.i32, seg_a: F64_2, seg_b: F64_2, seg_g: F64_1, seg_c2: F64_1,
     W: F64_2, u: F64_2, partial: F64_2, A: F64_2, rhs: F64_1, lu: F64_2, gamma: F64_1,
-    status: I32_1, rho: ti.f64, dt: ti.f64, normal_only: ti.i32, force: F64_2, moment: F64_2,
+    status: I32_1, rho: ti.f64, dt: ti.f64, load_model: ti.i32, force: F64_2, moment: F64_2,
     far_mode: ti.i32, far_w: ti.f64, n_near: ti.i32, next0: ti.i32, next1: ti.i32,
     far_cur: F64_2, far_prev: F64_2, far_out: F64_2, far_next: F64_2,
 ):
@@ -272,7 +272,7 @@ def evaluate_small(
                   rhs, far_mode, far_w, n_near, next0, next1, far_cur, far_prev, far_out,
                   far_next)
     _solve_loop(A, rhs, lu, gamma, status)
-    _after_loops(X, lift, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, normal_only, pts,
+    _after_loops(X, lift, ring, gamma, gamma_prev, v_inf, symmetric, rho, dt, load_model, pts,
                  pts_d, normal, area, seg_a, seg_b, seg_g, seg_c2, u, force, moment, False)
 
 

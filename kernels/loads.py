@@ -1,43 +1,84 @@
-"""Panel loads: Kutta-Joukowski on every bound segment plus the unsteady term, or their
-normal part only.
+"""Panel loads of a vortex-ring lattice: three load models over the same solution.
 
-Following Simpson, Palacios & Murua (2013, J. Aircraft 50(6), eqs. 21-24), the force on wing
-panel p of ring circulation G_p is
+Notation. Ring (i, j) of strength G_ij (kernels/geometry.py's numbering and traversal), n_ij the
+unit normal of panel (i, j) at its collocation point (the surface's normal on a cambered
+wing), U_s the velocity of the air relative to bound segment s at its midpoint (freestream +
+induced - motion), l_s its vector. The bound vorticity lies on two kinds of line:
 
-    F_p = rho G_p sum_s (U_s x l_s) + rho (d phi_p/dt) A_p n_p,
+- spanwise line i of strip j (ring vertices (i, j) -> (i, j+1)), the quarter-chord line of
+  panel (i, j), with net strength G_ij - G_(i-1)j (G_-1,j = 0): the leading segment of ring
+  (i, j) and the aft one of ring (i-1, j). The trailing edge (line nc) is not bound: it
+  cancels against the nascent wake row;
+- chordwise segment (i, j) (ring vertices (i, j) -> (i+1, j)), on the edge between panels
+  (i, j-1) and (i, j), with net strength G_i(j-1) - G_ij (zero beyond a free edge).
 
-where s runs over the ring's bound segments in traversal order (l_s their vectors), U_s is the
-velocity of the air relative to the segment at its midpoint (freestream + induced - motion),
-and the unsteady term acts along the normal towards which a positive G lifts (the ring is
-clockwise about n_p, so the potential jump across the panel is positive). The aft segment of
-a trailing-edge ring is not bound: it cancels against the nascent wake row. Shared segments
-receive the difference of their rings' strengths through the sum over panels.
+The unsteady term rho (d phi_p/dt) A_p n_p of every model acts at the panel's centre along
+its normal (Katz & Plotkin 2001, sec. 13.12, its dG/dt term; Simpson, Palacios & Murua 2013,
+J. Aircraft 50(6), eq. 24), with phi_p the potential jump at the middle of the panel,
+(G_ij + G_(i-1)j) / 2: the bound vortex of the panel sits at its quarter chord, so the ring
+value would over-count the jump on the panel's front part (over a steady flat-plate loading
+the ring value gives 4/3 of the exact integral of the jump for one panel, the mid value
+2/3; both converge to the same load as the chordwise mesh is refined).
 
-phi_p is the potential jump at the middle of panel (i, j), (G_ij + G_i-1,j) / 2 with G_-1,j = 0,
-as in Katz & Plotkin (2001, sec. 13.12), rather than the ring's own G_ij: the bound vortex of
-the panel sits at its quarter chord, so the ring value over-counts the jump on the panel's
-front part. Over a flat plate the ring value puts the centre of each panel's vorticity at the
-panel's leading edge, the mid value at its middle (for one panel the ring value gives 4/3 of
-the exact integral of the potential jump over a steady flat-plate loading, 3 c G / 4, the mid
-value 2/3). Both converge to the same load as the chordwise mesh is refined.
+``kutta_joukowski`` (model 0). The force of the attached flow: every bound segment carries
+rho G (U_s x l_s), the ring's own strength on each of its segments (Simpson et al. 2013,
+eqs. 21-24; Katz & Plotkin 2001, sec. 12.3), the aft segment of a trailing-edge ring
+excepted. Shared segments receive the difference of their rings' strengths through the sum
+over rings, so ``force_panel`` is the force of each ring, not the pressure load of the panel
+(ring (i, j) of a row other than the last carries only rho G_ij (U_front - U_aft) x l). It
+keeps the in-plane part of the segments' forces: the leading-edge suction, with which a flat
+plate's drag is the induced drag of its near field (tests/test_induced_drag.py converges it
+to the Trefftz plane's) and a 2D one's zero (d'Alembert).
 
-Two load models (``normal`` a runtime flag):
+``normal`` (model 1). Each panel's own pressure jump, along its own normal:
 
-- Kutta-Joukowski (normal = 0): F_p as above, the whole force rho G (U x l) of every bound
-  segment, which keeps its part in the plane of the wing (leading-edge suction, and with it
-  the induced drag of the near field);
-- normal (normal = 1): only the pressure jump across each panel, acting along its normal,
+    F_p = [rho (G_ij - G_(i-1)j) (U x l)_line . n_p
+           + sum over its two chordwise edges e of w_e rho G_e (U x l)_e . n_p
+           + rho (d phi_p/dt) A_p] n_p,
 
-      F_p = [rho G_p sum_s (U_s x l_s) . n_p + rho (d phi_p/dt) A_p] n_p,
+with G_e the edge's net strength and w_e its share: 1/2 on each side of an edge between two
+panels, 1 at a free edge (tip, or a root off the mirror plane), 0 at a root on the mirror
+plane of a symmetric wing (its image carries the opposite vorticity: the net strength is
+zero). On a flat wing (U x l) . n = U . (l x n) keeps only the velocity along the surface,
+and this is Katz & Plotkin's pressure jump of a vortex-ring panel (2001, sec. 13.12;
+sec. 12.3 for the steady case), rho [(U + u_w) . tau_i dG/dc + (U + u_w) . tau_j dG/db +
+dG/dt]: the chordwise difference is the spanwise line's net strength, the spanwise one the
+chordwise edges' (the wing's own induced velocity is normal to a flat wing at its midpoints
+and drops out). Generalised to a curved lattice, every bound line acts on the normal of the
+panel it lies on: line i is panel i's quarter chord. An edge is split half and half because
+it is the common boundary of its two panels: Katz & Plotkin's one-sided difference gives it
+all to the panel on its +j side, which shifts the spanwise part of the load by half a strip;
+the even split is centred and symmetric under a reflection of the span. (The version before
+projected every segment on the normal of the ring it belongs to: on a cambered wing the
+interior lines' contributions then cancel on the wrong normals and the whole force ends up
+along the trailing-edge ring's normal, a drag that heads for the trailing-edge slope as the
+mesh is refined instead of converging; tests/test_loads.py.)
 
-  each segment's force projected on the normal of the ring it belongs to, applied at the
-  same midpoint (the moments change with the forces, not the points they act at). For a flat wing (U_s x l_s) . n_p
-  = U_s . (l_s x n_p) keeps only the velocity along the wing's surface, and this is the
-  pressure jump of a vortex-ring panel in Katz & Plotkin (2001, sec. 13.12),
-  rho [(U + u_w) . tau_i dG/dc + (U + u_w) . tau_j dG/db + dG/dt]: the wing's own induced
-  velocity is normal to a flat wing at its midpoints, so it drops out. It carries no leading-edge suction: the force of a
-  thin plate whose flow separates at the leading edge (Polhamus's analogy) rather than of
-  an attached flow.
+Meaning: the force of a thin plate's pressure difference without the leading-edge
+singularity, i.e. with the leading-edge suction lost. That is the potential-flow term
+K_p sin(a) cos^2(a) of Polhamus's analogy (1966, NASA TN D-3767; 1971, J. Aircraft 8(4)), a
+zero-suction bound: the load of a flow that separates at the leading edge and does not
+reattach to give the suction back as vortex lift. On a flat plate CD / CL = tan(a) exactly.
+
+``suction_analogy`` (model 2). Polhamus's leading-edge suction analogy: the normal load plus
+the magnitude of the leading-edge suction turned onto the normal (the vortex lift term
+K_v sin^2(a) cos(a)). Its suction for strip j is the in-plane part of the Kutta-Joukowski
+forces of the strip's spanwise lines,
+
+    S_j = sum_i [f_ij - (f_ij . n_ij) n_ij],   f_ij = rho (G_ij - G_(i-1)j) (U x l)_line i,
+
+the force that ``kutta_joukowski`` keeps and ``normal`` drops on those lines. The whole
+strip, not the leading-edge line alone: the lattice spreads the leading edge's singular
+suction over the first rows (at 4 chordwise panels the leading-edge line carries about 91 %
+of a flat plate's, tests/test_loads.py), and the strip's sum is what converges to the
+edge's suction. The chordwise edges' in-plane forces (a side edge's suction) are left out.
+A line's force is perpendicular to the line, so S_j lies in the plane normal to the
+leading edge: it is the edge-normal suction already, T / cos(sweep) for a chordwise thrust T
+(Polhamus 1971). |S_j| is added along n_0j, on the side of the leading-edge panel's normal
+force (with its unsteady term), at the midpoint of the leading-edge line. Meaning: the
+separated leading-edge vortex that reattaches on the surface (a sharp-edged delta wing's;
+for an insect wing the leading-edge vortex of the downstroke), with the suction recovered
+as normal force.
 
 The midpoints and their numbering are those of kernels/geometry.py (midpoint_loops).
 """
@@ -45,34 +86,142 @@ import taichi as ti
 
 from . import settings
 
+# the load models, the runtime argument ``model`` of load_loop (module docstring)
+KUTTA_JOUKOWSKI, NORMAL, SUCTION_ANALOGY = 0, 1, 2
+# a root chordwise segment of a symmetric wing whose two ends are within this fraction of its
+# length of the mirror plane y = 0 lies on it: its image cancels its vorticity
+ON_MIRROR = 1e-9
+
 
 @ti.func
 def _kj(rho_g, vinf: ti.template(), u_ind: ti.template(), mid: ti.template(),
-        mid_d: ti.template(), q, a, b, n, normal):
-    """rho G (U x l) for the segment a -> b with midpoint index q, or its part along the
-    panel normal n when normal != 0; returns (force, moment about the origin)."""
+        mid_d: ti.template(), q, a, b):
+    """rho G (U x l) for the segment a -> b with midpoint index q (rho_g = rho G); returns
+    (force, the midpoint)."""
     U = ti.Vector([vinf[0] + u_ind[0, q] - mid_d[0, q], vinf[1] + u_ind[1, q] - mid_d[1, q],
                    vinf[2] + u_ind[2, q] - mid_d[2, q]])
-    f = rho_g * U.cross(b - a)
-    if normal != 0:
-        f = f.dot(n) * n
-    r = ti.Vector([mid[0, q], mid[1, q], mid[2, q]])
-    return f, r.cross(f)
+    return rho_g * U.cross(b - a), ti.Vector([mid[0, q], mid[1, q], mid[2, q]])
 
 
 @ti.func
-def load_loop(X: ti.template(), lift: ti.template(), ring: ti.template(), mid: ti.template(), mid_d: ti.template(),
-              u_ind: ti.template(), q0, vinf: ti.template(), gamma: ti.template(),
-              gamma_prev: ti.template(), normal: ti.template(), area: ti.template(), rho, dt,
-              normal_only, force: ti.template(), moment: ti.template()):
+def _vertex(ring: ti.template(), i, j):
+    return ti.Vector([ring[0, i, j], ring[1, i, j], ring[2, i, j]])
+
+
+@ti.func
+def _normal(normal: ti.template(), p):
+    return ti.Vector([normal[0, p], normal[1, p], normal[2, p]])
+
+
+@ti.func
+def _ring_forces(p, i, j, nc, ns, rho, ring: ti.template(), mid: ti.template(),
+                 mid_d: ti.template(), u_ind: ti.template(), q0, vinf: ti.template(),
+                 gamma: ti.template()):
+    """Kutta-Joukowski: the force and moment about the origin of ring p = (i, j) carrying its
+    own strength on each of its bound segments."""
+    rho_g = rho * gamma[p]
+    v00 = _vertex(ring, i, j)
+    v01 = _vertex(ring, i, j + 1)
+    v11 = _vertex(ring, i + 1, j + 1)
+    v10 = _vertex(ring, i + 1, j)
+    f, r = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + i * ns + j, v00, v01)
+    m = r.cross(f)
+    f2, r2 = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + nc * ns + i * (ns + 1) + j + 1, v01, v11)
+    f3, r3 = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + nc * ns + i * (ns + 1) + j, v10, v00)
+    f += f2 + f3
+    m += r2.cross(f2) + r3.cross(f3)
+    if i < nc - 1:
+        f4, r4 = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + (i + 1) * ns + j, v11, v10)
+        f += f4
+        m += r4.cross(f4)
+    return f, m
+
+
+@ti.func
+def _line_force(i, j, ns, rho, ring: ti.template(), mid: ti.template(), mid_d: ti.template(),
+                u_ind: ti.template(), q0, vinf: ti.template(), gamma: ti.template()):
+    """The Kutta-Joukowski force of spanwise bound line i of strip j (ring row i's leading
+    segment, +y) with its net strength G_ij - G_(i-1)j, and its midpoint."""
+    g = gamma[i * ns + j]
+    if i > 0:
+        g -= gamma[(i - 1) * ns + j]
+    return _kj(rho * g, vinf, u_ind, mid, mid_d, q0 + i * ns + j, _vertex(ring, i, j),
+               _vertex(ring, i, j + 1))
+
+
+@ti.func
+def _panel_forces(p, i, j, nc, ns, rho, ring: ti.template(), mid: ti.template(),
+                  mid_d: ti.template(), u_ind: ti.template(), q0, vinf: ti.template(),
+                  gamma: ti.template(), normal: ti.template(), symmetric, model):
+    """The normal load (module docstring) of panel p = (i, j): the normal parts of the forces
+    of its spanwise bound line and of its shares of its two chordwise segments, each with
+    its net strength, along the panel's own normal; with the suction analogy, plus the
+    magnitude of its strip's suction when p is in the leading-edge row. Returns (force,
+    moment about the origin, the leading-edge point the suction acts at, the suction's
+    magnitude)."""
+    n = _normal(normal, p)
+    f, r = _line_force(i, j, ns, rho, ring, mid, mid_d, u_ind, q0, vinf, gamma)
+    fn = f.dot(n) * n
+    force = fn
+    moment = r.cross(fn)
+    g = gamma[p]
+    # chordwise segment at station j (ring vertex (i, j) -> (i + 1, j)): the right side of
+    # ring (i, j - 1), the left of ring (i, j), net strength G_i(j-1) - G_ij; shared half and
+    # half with the neighbour, whole at a free edge, none at a root on the mirror plane
+    a = _vertex(ring, i, j)
+    b = _vertex(ring, i + 1, j)
+    w = 1.0
+    g_left = 0.0
+    if j > 0:
+        w = 0.5
+        g_left = gamma[p - 1]
+    elif symmetric != 0 and ti.abs(a[1]) + ti.abs(b[1]) <= ON_MIRROR * (b - a).norm():
+        w = 0.0
+    if w != 0.0:
+        f2, r2 = _kj(rho * (g_left - g), vinf, u_ind, mid, mid_d,
+                     q0 + nc * ns + i * (ns + 1) + j, a, b)
+        fn2 = w * f2.dot(n) * n
+        force += fn2
+        moment += r2.cross(fn2)
+    # chordwise segment at station j + 1, net strength G_ij - G_i(j+1)
+    w = 1.0
+    g_right = 0.0
+    if j + 1 < ns:
+        w = 0.5
+        g_right = gamma[p + 1]
+    f3, r3 = _kj(rho * (g - g_right), vinf, u_ind, mid, mid_d,
+                 q0 + nc * ns + i * (ns + 1) + j + 1, _vertex(ring, i, j + 1),
+                 _vertex(ring, i + 1, j + 1))
+    fn3 = w * f3.dot(n) * n
+    force += fn3
+    moment += r3.cross(fn3)
+    suction = 0.0
+    if model == SUCTION_ANALOGY and i == 0:
+        # the strip's suction: the in-plane parts of its spanwise lines' forces, summed
+        s = ti.Vector([0.0, 0.0, 0.0])
+        for L in range(nc):
+            fl, _ = _line_force(L, j, ns, rho, ring, mid, mid_d, u_ind, q0, vinf, gamma)
+            nl = _normal(normal, L * ns + j)
+            s += fl - fl.dot(nl) * nl
+        suction = s.norm()
+    return force, moment, r, suction
+
+
+@ti.func
+def load_loop(X: ti.template(), lift: ti.template(), ring: ti.template(), mid: ti.template(),
+              mid_d: ti.template(), u_ind: ti.template(), q0, vinf: ti.template(),
+              gamma: ti.template(), gamma_prev: ti.template(), normal: ti.template(),
+              area: ti.template(), rho, dt, model, symmetric, force: ti.template(),
+              moment: ti.template()):
     """Per-panel force (3, npan), N, and its moment about the aero-frame origin (3, npan), N m.
 
     X: (3, nc+1, ns+1) the flat panel vertices and lift (3, npan) the camber's lift of each
     panel's centre off them (kernels/geometry.py); ring: ring vertices; mid, mid_d, u_ind: the bound
     segments' midpoints (from column q0 on, kernels/geometry.py), their velocities and the
     induced velocity there; vinf: (3,) freestream; gamma, gamma_prev: this and the committed
-    step's ring circulations; dt: their interval; normal_only != 0: the normal load model
-    (module docstring). A loop to be called at a kernel's top level.
+    step's ring circulations; dt: their interval; model: KUTTA_JOUKOWSKI, NORMAL or
+    SUCTION_ANALOGY (module docstring); symmetric != 0: y = 0 is a mirror plane. A loop to be
+    called at a kernel's top level.
     """
     nc = ring.shape[1] - 1
     ns = ring.shape[2] - 1
@@ -80,24 +229,16 @@ def load_loop(X: ti.template(), lift: ti.template(), ring: ti.template(), mid: t
     for p in range(nc * ns):
         i = p // ns
         j = p % ns
-        rho_g = rho * gamma[p]
-        n = ti.Vector([normal[0, p], normal[1, p], normal[2, p]])
-        v00 = ti.Vector([ring[0, i, j], ring[1, i, j], ring[2, i, j]])
-        v01 = ti.Vector([ring[0, i, j + 1], ring[1, i, j + 1], ring[2, i, j + 1]])
-        v11 = ti.Vector([ring[0, i + 1, j + 1], ring[1, i + 1, j + 1], ring[2, i + 1, j + 1]])
-        v10 = ti.Vector([ring[0, i + 1, j], ring[1, i + 1, j], ring[2, i + 1, j]])
-        f, m = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + i * ns + j, v00, v01, n, normal_only)
-        f2, m2 = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + nc * ns + i * (ns + 1) + j + 1, v01,
-                     v11, n, normal_only)
-        f3, m3 = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + nc * ns + i * (ns + 1) + j, v10,
-                     v00, n, normal_only)
-        f += f2 + f3
-        m += m2 + m3
-        if i < nc - 1:
-            f4, m4 = _kj(rho_g, vinf, u_ind, mid, mid_d, q0 + (i + 1) * ns + j, v11, v10, n,
-                         normal_only)
-            f += f4
-            m += m4
+        n = _normal(normal, p)
+        f = ti.Vector([0.0, 0.0, 0.0])
+        m = ti.Vector([0.0, 0.0, 0.0])
+        le = ti.Vector([0.0, 0.0, 0.0])
+        suction = 0.0
+        if model == KUTTA_JOUKOWSKI:
+            f, m = _ring_forces(p, i, j, nc, ns, rho, ring, mid, mid_d, u_ind, q0, vinf, gamma)
+        else:
+            f, m, le, suction = _panel_forces(p, i, j, nc, ns, rho, ring, mid, mid_d, u_ind,
+                                              q0, vinf, gamma, normal, symmetric, model)
         dphi = gamma[p] - gamma_prev[p]
         if i > 0:
             dphi += gamma[p - ns] - gamma_prev[p - ns]
@@ -112,6 +253,14 @@ def load_loop(X: ti.template(), lift: ti.template(), ring: ti.template(), mid: t
                 centre[k] += lift[k, p]
         f += fu
         m += centre.cross(fu)
+        if suction != 0.0:
+            # Polhamus: the suction's magnitude turned onto the normal, on the side of the
+            # leading-edge panel's normal force
+            fs = suction * n
+            if f.dot(n) < 0.0:
+                fs = -fs
+            f += fs
+            m += le.cross(fs)
         for k in ti.static(range(3)):
             force[k, p] = f[k]
             moment[k, p] = m[k]

@@ -99,7 +99,7 @@ import taichi as ti
 
 from . import runtime
 from .errors import NumericalError
-from .kernels import biot_savart, fused, lattice, prepared, treecode
+from .kernels import biot_savart, fused, lattice, loads, prepared, treecode
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
 # Biot-Savart evaluations above which the wing's sum at its own midpoints (after the solve)
@@ -124,6 +124,9 @@ WAKE_METHODS = ("auto", "direct", "tree")
 # the roll-up's direct sum in float32 with float64 sums over blocks (kernels/biot_savart.py:
 # twice as fast, about 1e-6 of the largest velocity on the butterfly's wake), or in float64
 ROLLUP_PRECISIONS = ("mixed", "double")
+# the load models of kernels/loads.py, by the name a scene gives them
+LOAD_MODELS = {"kutta_joukowski": loads.KUTTA_JOUKOWSKI, "normal": loads.NORMAL,
+               "suction_analogy": loads.SUCTION_ANALOGY}
 # Squire's constant in the growth of a viscous vortex core, r^2 = r0^2 + 4 alpha delta nu t
 # (Squire 1965; alpha from the Lamb-Oseen vortex, whose peak velocity is at 1.12091 sqrt(4 nu t))
 SQUIRE_ALPHA = 1.25643
@@ -159,7 +162,7 @@ class AeroConfig:
     bound_core: float | None = None   # core of the wing's own segments, m (None: core_radius)
     core_growth: float = 0.0      # d(r^2)/d(age) of a wake core, m^2/s (Squire: 4 alpha delta nu)
     rollup_every: int | None = None   # steps between roll-up evaluations (None: shed_every)
-    normal_loads: bool = False    # the normal load model (kernels/loads.py)
+    loads: str = "kutta_joukowski"    # the load model: LOAD_MODELS (kernels/loads.py)
     wake_method: str = "auto"     # the roll-up's sum: WAKE_METHODS (module docstring)
     tree_theta: float = treecode.THETA   # the treecode's opening angle
     far_every: int = 1            # steps between sums of the far wake at the wing (1: every step)
@@ -233,7 +236,9 @@ class VortexLattice:
         self.r0_2 = float(cfg.core_radius) ** 2
         rb = cfg.core_radius if cfg.bound_core is None else cfg.bound_core
         self.sym = 1 if cfg.symmetric else 0
-        self.normal_loads = 1 if cfg.normal_loads else 0
+        if cfg.loads not in LOAD_MODELS:
+            raise ValueError(f"loads must be one of {tuple(LOAD_MODELS)}, got {cfg.loads!r}")
+        self.load_model = LOAD_MODELS[cfg.loads]
         sfrac = np.full(ns, 0.5) if cfg.span_fraction is None else np.asarray(cfg.span_fraction, f)
         if sfrac.shape != (ns,):
             raise ValueError(f"span_fraction needs {ns} entries")
@@ -454,7 +459,7 @@ class VortexLattice:
             raise NumericalError(self.steps, t, f"singular influence matrix ({exc})") from None
         # loads: the wing's own velocity at the midpoints, Kutta-Joukowski and dphi/dt
         fused.after_solve(X, self.lift, ring, gamma, self.gamma_prev, self.v_inf_k, self.sym,
-                          self.cfg.rho, self.cfg.dt, self.normal_loads, self.pts, self.pts_d, self.normal,
+                          self.cfg.rho, self.cfg.dt, self.load_model, self.pts, self.pts_d, self.normal,
                           self.area, self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.u,
                           fp, mp, self.parallel_self_sum)
         return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t,
@@ -506,7 +511,7 @@ class VortexLattice:
             self.pts_d, self.pts_c2, self.normal, self.area, self.gamma_prev, self.wake_lines,
             self.wake_gamma, b.line_c2, 0, self.seg_a, self.seg_b, self.seg_g, self.seg_c2,
             self.W, self.u, self.partial, self.A, self.rhs, self.lu, b.gamma, self.status,
-            self.cfg.rho, self.cfg.dt, self.normal_loads, b.force, b.moment, 0, 0.0, 0, 0, 0,
+            self.cfg.rho, self.cfg.dt, self.load_model, b.force, b.moment, 0, 0.0, 0, 0, 0,
             self.far_cur, self.far_prev, b.far_out, b.far_next)
         self._small = b
         return b

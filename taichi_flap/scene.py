@@ -70,8 +70,8 @@ class VortexModel:
     (aero.SQUIRE_ALPHA), 0 for a fixed core; growth names it ("none" | "squire").
     bound_core: the core of the wing's own lattice, m. rollup_every: steps between the
     wake's roll-up evaluations; rollup_precision: its direct sum in "mixed" (float32 terms,
-    float64 sums) or "double" precision. loads: "kutta_joukowski" | "normal"
-    (kernels/loads.py).
+    float64 sums) or "double" precision. loads: "kutta_joukowski" | "normal" |
+    "suction_analogy" (kernels/loads.py).
     far_every: steps between sums of the far wake's velocity at the wing, extrapolated in
     between (1: the whole wake summed every step); near_rows: the newest shed rows summed
     every step (taichi_flap/aero.py's multi-rate wake sum).
@@ -100,13 +100,13 @@ class VortexModel:
     def aero_options(self) -> dict:
         """The aero.AeroConfig keywords of this model."""
         return dict(bound_core=self.bound_core, core_growth=self.core_growth,
-                    rollup_every=self.rollup_every, normal_loads=self.loads == "normal",
+                    rollup_every=self.rollup_every, loads=self.loads,
                     wake_method=self.method, tree_theta=self.tree_theta,
                     far_every=self.far_every, near_rows=self.near_rows,
                     rollup_precision=self.rollup_precision)
 
 
-LOAD_MODELS = ("kutta_joukowski", "normal")
+LOAD_MODELS = ("kutta_joukowski", "normal", "suction_analogy")   # aero.LOAD_MODELS
 
 
 def _vortex_model(r: "_Reader", data: dict, wing_d: dict, wk: dict, nu: float, chord: float,
