@@ -165,9 +165,18 @@ def shed_line_loop(ring: ti.template(), ring_d: ti.template(), v_inf: ti.templat
     nc = ring.shape[1] - 1
     ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for j in range(ring.shape[2]):
+        d = ti.Vector([0.0, 0.0, 0.0])
+        e = ti.Vector([0.0, 0.0, 0.0])
         for k in ti.static(range(3)):
-            shed_line[k, j] = ring[k, nc, j] + travel * (v_inf[k] + u_te[k, j]
-                                                         - ring_d[k, nc, j])
+            d[k] = travel * (v_inf[k] + u_te[k, j] - ring_d[k, nc, j])
+            e[k] = ring[k, nc, j] - ring[k, nc - 1, j]
+        # the air moving onto the wing (the trailing edge moving edge-first): keep the shed
+        # line off the wing by dropping the travel's upstream part along the last ring's chord
+        along = d.dot(e)
+        if along < 0.0:
+            d -= along / e.dot(e) * e
+        for k in ti.static(range(3)):
+            shed_line[k, j] = ring[k, nc, j] + d[k]
 
 
 @ti.kernel

@@ -19,7 +19,22 @@ wake behind the trailing edge (TE) is, in order:
 - the nascent row, from the TE to the shed line E = TE + (f dt + tau / 2) (v_inf + u_TE -
   v_TE), tau the time since the step after the last shedding and u_TE the induced velocity at
   the TE; E moves with the wing, and the row carries the current TE circulation (implicit
-  Kutta condition);
+  Kutta condition). Where the air moves onto the wing (the TE moving edge-first, as in the
+  tumble of scenes/tumble.yaml at 3 m/s), the part of that travel along the last ring's
+  chord that points upstream is dropped (kernels/geometry.py, shed_line_loop): E would
+  otherwise land over the wing (2.4 last-ring chords upstream in the tumble), the nascent
+  ring would overlap the wing's rings (at T/200: cond(A) from 11 to 870, a step's
+  max|Gamma| 8 times its neighbours', 0.4 % of the energy lost over two periods);
+  with the guard the row stands off the TE along the rest of the travel (normal and
+  spanwise). Of the literature's remedies this one keeps the wake's topology (a Kutta edge
+  that switches to the leading edge would change it, and with it the state of a Floquet
+  map) and the paper's two time scales (shedding every step, as PteraSoftware does, costs
+  a wake 50 times longer at T/1000: 15 times the tumble's run time at T/200); what it drops
+  is at most (f dt + tau / 2) |v_inf + u_TE - v_TE|, which vanishes with the shedding
+  interval and the step, so it converges to every-step shedding (tools/shed_reversal.py:
+  the tumble's pitch after its first period 112.0 / 105.5 / 102.4 deg with rows shed at
+  T/20 / T/40 / T/100 against 99.3 shedding every step, at T/200: first order). Where the
+  flow does not reverse nothing changes;
 - the newest shed row, from E to the last shed line, carrying the TE circulation at the last
   shedding: between sheddings it stretches as the wing moves;
 - older shed rows between material wake lines.
@@ -91,13 +106,14 @@ time since then old.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
 import taichi as ti
 
-from . import runtime
+from . import health, runtime
 from .errors import NumericalError
 from .kernels import biot_savart, fused, lattice, loads, prepared, treecode
 
@@ -184,6 +200,9 @@ class AeroLoads:
     collocation points and midpoints summed by this evaluation, and that of the far rows
     after the next shedding; None where the evaluation extrapolated it or did not split the
     wake (the multi-rate sum of the module docstring; committed by ``advance``).
+    vertex_velocity: (3, nc+1, ns+1) the flat grid's velocities Xd, m/s, and load_scale: the
+    wing's quasi-steady force scale, N (taichi_flap/health.py): what ``advance`` gives the
+    run's health.
     """
 
     gamma: np.ndarray
@@ -196,6 +215,8 @@ class AeroLoads:
     line_c2: np.ndarray
     far_wake: np.ndarray | None = None
     far_wake_next: np.ndarray | None = None
+    vertex_velocity: np.ndarray | None = None
+    load_scale: float = 0.0
 
     def moment_about(self, point) -> np.ndarray:
         """Total moment (3,) about ``point`` (3,) in the aero frame, N m."""
@@ -309,6 +330,13 @@ class VortexLattice:
         self.far_next = np.zeros((3, npan + nmid))
         self.steps = 0          # committed steps
         self.last: AeroLoads | None = None
+        # the run's health (taichi_flap/health.py): the largest |Gamma| of the evaluations
+        # since the last commit, the wing's area (both halves) and mean chord (from the first
+        # grid: the flat plate's), the committed vertex velocities
+        self.health = health.Health()
+        self.g_step = 0.0
+        self.wing_size: tuple[float, float] | None = None
+        self.xd_prev: np.ndarray | None = None
 
     # ------------------------------------------------------------------ helpers
     def _check_grid(self, X) -> np.ndarray:
@@ -400,6 +428,7 @@ class VortexLattice:
         """
         X, Xd = self._check_grid(X), self._check_grid(Xd)
         cz_ring, cz_pan = self.flat if camber is None else self._check_camber(camber)
+        scale = self._load_scale(X, Xd)
         nc, ns = self.nc, self.ns
         npan = nc * ns
         # the end of the nascent row (module docstring): f dt of the fluid's travel past the
@@ -436,7 +465,8 @@ class VortexLattice:
                 raise NumericalError(self.steps, t, "singular influence matrix (a zero pivot)")
             return self._totals(small.gamma.copy(), small.force.copy(), small.moment.copy(),
                                 small.ring.copy(), small.shed_line.copy(), line_c2, t,
-                                *self._far_result(mode, small.far_out, small.far_next))
+                                *self._far_result(mode, small.far_out, small.far_next),
+                                Xd, scale)
         ring = np.empty((3, nc + 1, ns + 1))
         shed_line = np.empty((3, ns + 1))
         fp = np.empty((3, npan))
@@ -463,7 +493,7 @@ class VortexLattice:
                           self.area, self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.u,
                           fp, mp, self.parallel_self_sum)
         return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t,
-                            *self._far_result(mode, far_out, far_next))
+                            *self._far_result(mode, far_out, far_next), Xd, scale)
 
     def _far_plan(self) -> tuple[int, float, int, int, int]:
         """How the evaluation of the step after the last committed one sums the far wake
@@ -516,8 +546,27 @@ class VortexLattice:
         self._small = b
         return b
 
+    def _load_scale(self, X, Xd) -> float:
+        """The quasi-steady force scale rho S (pi V^2 + (pi / 4) c a), N, of the grid X moving
+        with Xd (taichi_flap/health.py): V the largest vertex speed relative to the air far
+        away, a the largest vertex acceleration since the committed step (before the first,
+        the start's: from rest in the air to Xd in one step)."""
+        if self.wing_size is None:
+            d1 = X[:, 1:, 1:] - X[:, :-1, :-1]
+            d2 = X[:, :-1, 1:] - X[:, 1:, :-1]
+            area = 0.5 * np.linalg.norm(np.cross(d1, d2, axis=0), axis=0).sum()
+            span = np.linalg.norm(X[:, 0, -1] - X[:, 0, 0])
+            area *= 1 + self.sym
+            self.wing_size = (area, area / ((1 + self.sym) * span) if span > 0 else 0.0)
+        area, chord = self.wing_size
+        v = np.sqrt(np.max(np.sum((self.v_inf[:, None, None] - Xd) ** 2, axis=0)))
+        # before the first commit the wing was at rest in the air: a start is impulsive
+        before = self.v_inf[:, None, None] if self.xd_prev is None else self.xd_prev
+        a = np.sqrt(np.max(np.sum((Xd - before) ** 2, axis=0))) / self.cfg.dt
+        return float(self.cfg.rho * area * (math.pi * v * v + 0.25 * math.pi * chord * a))
+
     def _totals(self, gamma, fp, mp, ring, shed_line, line_c2, t, far_wake=None,
-                far_wake_next=None) -> AeroLoads:
+                far_wake_next=None, xd=None, scale=0.0) -> AeroLoads:
         """The evaluation's AeroLoads from its circulation and per-panel loads (the mirror
         half added when symmetric); NumericalError on a non-finite result."""
         force = fp.sum(axis=1)
@@ -529,14 +578,20 @@ class VortexLattice:
         if not (np.isfinite(gamma).all() and np.isfinite(force).all()
                 and np.isfinite(moment).all()):
             raise NumericalError(self.steps, t, "non-finite circulation or load")
+        # the health's record of this step's evaluations (nothing reads it back into the
+        # solution: evaluate changes no state of the lattice's)
+        self.g_step = max(self.g_step, float(np.abs(gamma).max()))
         return AeroLoads(gamma, fp, mp, force, moment, ring, shed_line, line_c2, far_wake,
-                         far_wake_next)
+                         far_wake_next, None if xd is None else xd.copy(), scale)
 
     def advance(self, result: AeroLoads) -> None:
-        """Commit an evaluated step: circulation history, shedding, roll-up, convection."""
+        """Commit an evaluated step: circulation history, shedding, roll-up, convection.
+        The run's health sees the step first (taichi_flap/health.py): past a hard limit it
+        raises NumericalError and nothing is committed."""
         ns, cfg = self.ns, self.cfg
-        np.copyto(self.gamma_prev, result.gamma)
         n_step = self.steps
+        self._check_health(result, n_step)
+        np.copyto(self.gamma_prev, result.gamma)
         tau = self._shed_time()
         self.steps += 1
         self.last = result
@@ -569,6 +624,21 @@ class VortexLattice:
             flat[:, :npts] += self.v_inf_dt[:, None]
         self.moved_rows, self.moved_shed = self.n_rows, n_step % cfg.shed_every == 0
         self.wake_age[:self.n_rows] += cfg.dt
+
+    def _check_health(self, result: AeroLoads, n_step: int) -> None:
+        """Give the health the step about to be committed: its evaluations' largest
+        |Gamma|, its load over the quasi-steady scale, and every rollup_every steps the
+        influence matrix's 1-norm condition number (the matrix of the last evaluation: the
+        committed one, which the loops commit before a corrector evaluates)."""
+        scale = result.load_scale
+        ratio = float(np.linalg.norm(result.force)) / scale if scale > 0.0 else 0.0
+        cond = (float(np.linalg.cond(self.A, 1)) if n_step % self.rollup_every == 0
+                and self.A.any() else None)
+        g = max(self.g_step, float(np.abs(result.gamma).max()))
+        self.g_step = 0.0
+        self.health.step(n_step, n_step * self.cfg.dt, g, ratio, cond)
+        if result.vertex_velocity is not None:
+            self.xd_prev = result.vertex_velocity
 
     def _te_velocity(self) -> np.ndarray:
         """The induced velocity (3, ns+1) at the trailing-edge vertices of the last roll-up
@@ -661,6 +731,9 @@ class VortexLattice:
         evaluation writes before it reads."""
         out = {k: getattr(self, k).copy() for k in self._STATE_ARRAYS}
         out.update({k: np.array(int(getattr(self, k))) for k in self._STATE_INTS})
+        out.update(self.health.state())
+        if self.xd_prev is not None:
+            out["xd_prev"] = self.xd_prev.copy()
         if self.last is not None:
             out.update({f"last.{f.name}": np.array(getattr(self.last, f.name))
                         for f in dataclasses.fields(AeroLoads)
@@ -679,6 +752,8 @@ class VortexLattice:
         for k in self._STATE_INTS:
             v = int(state[k])
             setattr(self, k, bool(v) if k == "moved_shed" else v)
+        self.health.restore(state)
+        self.xd_prev = np.array(state["xd_prev"]) if "xd_prev" in state else None
         self.last = (AeroLoads(**{f.name: np.array(state[f"last.{f.name}"])
                                   for f in dataclasses.fields(AeroLoads)
                                   if f"last.{f.name}" in state})

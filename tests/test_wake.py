@@ -62,6 +62,28 @@ def test_material_vertices_move_with_the_local_velocity_at_second_order(shed_eve
     assert np.abs(cur).max() > 0.05 * sc.speed
 
 
+def test_the_tumble_flies_through_reversed_flow_with_its_books_balanced():
+    """scenes/tumble.yaml, the untrimmed free flight, at 200 steps a period: it pitches up and
+    over, and in its second period the trailing edge moves edge-first through the air. The
+    shed line then keeps off the wing (kernels/geometry.py drops the upstream part of its
+    travel along the last ring's chord), so the two periods close the energy balance to
+    0.1 % of the gross work (measured 2.2e-4; 1.2e-4 at 500, 1.9e-5 at 1000 steps a period),
+    the influence matrix's condition number stays within 10 times its first (measured
+    1.06) and no step's largest |Gamma| is 3 times its neighbours' (measured 1.12). Fails on
+    the version before, whose nascent row folded over the wing: residual 3.9e-3, condition
+    77 times its first (cond 873), a jump of 7.9 (14.7 at 500 steps, 0.58 % of the energy)."""
+    from conftest import SCENES
+    from taichi_flap import flight
+
+    sc = scene.load(SCENES / "tumble.yaml", {"time": {"steps_per_period": 200}})
+    run = flight.run(sc)
+    assert run.error is None
+    assert abs(run.summary["energy"]["relative_residual"]) < 1e-3
+    h = run.summary["health"]
+    assert h["condition"]["largest"] < 10.0
+    assert h["circulation_jump"]["largest"] < 3.0
+
+
 def test_wake_cores_grow_with_age_as_squire_says():
     """With core_growth: squire, a wake line of age a has the core r^2 = r0^2 + 4 alpha delta
     nu a (Squire 1965, alpha = 1.25643, delta Squire's factor, nu the kinematic viscosity),
@@ -120,7 +142,9 @@ def test_the_shed_line_sits_at_the_centroid_of_what_left_the_trailing_edge(free)
     (U + u_TE - v_TE): what left the trailing edge over the time tau since the last shedding
     has travelled with the air relative to the edge (mainstream U, induced velocity u_TE,
     the edge's own velocity v_TE), and E sits at its centroid, plus the offset f dt of the
-    newest (aero.py). u_TE is the velocity query at the trailing edge at the last roll-up
+    newest (aero.py; the plate's flow never reverses, so kernels/geometry.py's guard against
+    an edge-first trailing edge stays idle). u_TE is the velocity query at the trailing edge at
+    the last roll-up
     (every shedding here; zero for a prescribed wake), with the shed core (the roll-up's sum
     in double precision, as the query's)."""
     sc, vl, X_W = make(shed_every=4, free=free, rollup_precision="double")
