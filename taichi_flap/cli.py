@@ -393,6 +393,15 @@ def _run(args) -> int:
         print(f"error: {sc.file}: numerical failure at {run.error}; "
               f"{run.table.shape[0]} steps written to {outdir}", file=sys.stderr)
         return 1
+    health = run.summary.get("health") or {}
+    if health.get("ok") is False:
+        from .health import LIMITS
+
+        past = [f"{LIMITS[k].what} reached {v['largest']:.3g} (soft limit {v['soft_limit']:g}, "
+                f"first at step {v['first_past_soft']})" for k, v in health.items()
+                if k in LIMITS and v["first_past_soft"] is not None]
+        print(f"warning: {sc.file}: the run's health: {'; '.join(past)}; see {outdir}/summary.json "
+              "(health) and docs/method.md", file=sys.stderr)
     if not args.quiet:
         s = run.summary
         if "final" in s:

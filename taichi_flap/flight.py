@@ -378,7 +378,10 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
             # made again at the same time and state against the same committed lattice
             a_next = cp.accel(a_time, q, qd, free_rec, keep=True)
     wall = lambda: wall_before + time.perf_counter() - t_wall
-    partial = lambda: summarise(sc, table[:done], cols, wall(), None)
+    health = None if cp.vl is None else cp.vl.health
+    if health is not None:
+        health.origin = n_warm
+    partial = lambda: summarise(sc, table[:done], cols, wall(), None, health)
     ff_state = {} if not pre_run else {"ff_table": np.array(tors.ff_table),
                                        "pre_run_s": pre_run}
 
@@ -453,6 +456,17 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         if recording:
             table[n - n_warm] = record_row(sc, n - n_warm, t, record)
             done = n - n_warm + 1
+            if health is not None and done > 1 and (done - 1) % sc.steps_per_period == 0:
+                # the period just closed: its energy balance (taichi_flap/health.py)
+                bal = energy_balance(sc, table[done - 1 - sc.steps_per_period:done], cols)
+                rel = bal["relative_residual"]
+                try:
+                    health.check("energy", abs(rel) if rel is not None else 0.0,
+                                 n_warm + done - 1, t)
+                except NumericalError as exc:
+                    error = (f"step {done - 1} (t = {t:.6g} s, counted from the start of the "
+                             f"recording): {exc.what}")
+                    break
         q, qd = q_new, qd_new
         if progress is not None:
             progress(n + 1, total)
@@ -462,7 +476,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     table = table[:done]
     out = FlightRun(sc, cols, table, error=error,
                     last=dict(record) if done and error is None and not interrupted else None)
-    out.summary = summarise(sc, table, cols, wall(), error)
+    out.summary = summarise(sc, table, cols, wall(), error, health)
     out.summary["interrupted"] = interrupted
     if pre_run:
         out.summary["torsion"]["feedforward_run_s"] = pre_run
@@ -570,10 +584,12 @@ def energy_balance(sc, table, cols) -> dict:
             "relative_residual": res / gross if gross > 0 else None}
 
 
-def summarise(sc, table, cols, wall, error) -> dict:
+def summarise(sc, table, cols, wall, error, health=None) -> dict:
+    """summary.json of a butterfly run; health: the run's health.Health (None: no lattice)."""
     idx = {c: i for i, c in enumerate(cols)}
     out = {"name": sc.name, "model": "butterfly", "mode": sc.mode, "steps": int(table.shape[0]),
            "wall_time_s": round(wall, 3), "error": error,
+           "health": None if health is None else health.summary(),
            "seconds_per_period": round(wall / (sc.periods + sc.warmup_periods), 3),
            "settings": {"period": sc.period, "dt": sc.dt, "steps_per_period": sc.steps_per_period,
                         "shed_per_period": sc.shed_per_period, "wake_periods": sc.wake_periods,

@@ -149,6 +149,7 @@ def summarise(scene: WingScene, vl, table, wall, error, converged) -> dict:
         "t_end": float(table[-1, 1]) if len(table) else 0.0,
         "wall_time_s": round(wall, 3),
         "error": error,
+        "health": vl.health.summary(),
         "settings": {
             "density": scene.density, "speed": scene.speed, "dt": scene.dt,
             "duration": scene.duration, "shed_every": scene.shed_every,
