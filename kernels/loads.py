@@ -15,8 +15,9 @@ induced - motion), l_s its vector. The bound vorticity lies on two kinds of line
 The unsteady term rho (d phi_p/dt) A_p n_p of every model acts at the panel's centre along
 its normal (Katz & Plotkin 2001, sec. 13.12, its dG/dt term; Simpson, Palacios & Murua 2013,
 J. Aircraft 50(6), eq. 24), with phi_p the potential jump at the middle of the panel,
-(G_ij + G_(i-1)j) / 2: the bound vortex of the panel sits at its quarter chord, so the ring
-value would over-count the jump on the panel's front part (over a steady flat-plate loading
+(G_ij + G_(i-1)j) / 2 (this project's choice: Katz & Plotkin take the ring's own dG_ij/dt):
+the bound vortex of the panel sits at its quarter chord, so the ring value would over-count
+the jump on the panel's front part (over a steady flat-plate loading
 the ring value gives 4/3 of the exact integral of the jump for one panel, the mid value
 2/3; both converge to the same load as the chordwise mesh is refined).
 
@@ -72,10 +73,13 @@ strip, not the leading-edge line alone: the lattice spreads the leading edge's s
 suction over the first rows (at 4 chordwise panels the leading-edge line carries about 91 %
 of a flat plate's, tests/test_loads.py), and the strip's sum is what converges to the
 edge's suction. The chordwise edges' in-plane forces (a side edge's suction) are left out.
-A line's force is perpendicular to the line, so S_j lies in the plane normal to the
-leading edge: it is the edge-normal suction already, T / cos(sweep) for a chordwise thrust T
-(Polhamus 1971). |S_j| is added along n_0j, on the side of the leading-edge panel's normal
-force (with its unsteady term), at the midpoint of the leading-edge line. Meaning: the
+The suction is S_j's component along the leading edge's forward normal in the plane of the
+leading-edge panel (perpendicular to the edge, pointing out of the wing), the edge-normal
+suction of Polhamus (1971), T / cos(sweep) for a chordwise thrust T; an in-plane force that
+points aft is none (0). It is added along n_0j at the midpoint of the leading-edge line, on
+the side of that line's own normal force: both vanish with the line's strength, so the
+added force passes through zero with it rather than jumping where an added-mass load turns
+the panel's total. Meaning: the
 separated leading-edge vortex that reattaches on the surface (a sharp-edged delta wing's;
 for an insect wing the leading-edge vortex of the downstroke), with the suction recovered
 as normal force.
@@ -150,60 +154,76 @@ def _line_force(i, j, ns, rho, ring: ti.template(), mid: ti.template(), mid_d: t
 
 
 @ti.func
-def _panel_forces(p, i, j, nc, ns, rho, ring: ti.template(), mid: ti.template(),
-                  mid_d: ti.template(), u_ind: ti.template(), q0, vinf: ti.template(),
-                  gamma: ti.template(), normal: ti.template(), symmetric, model):
+def _edge_force(i, j, nc, ns, rho, ring: ti.template(), mid: ti.template(),
+                mid_d: ti.template(), u_ind: ti.template(), q0, vinf: ti.template(), g, w, n):
+    """The normal part, with the share w, of the Kutta-Joukowski force of chordwise segment
+    (i, j) (ring vertex (i, j) -> (i + 1, j)) of net strength g: (force, moment)."""
+    f, r = _kj(rho * g, vinf, u_ind, mid, mid_d, q0 + nc * ns + i * (ns + 1) + j,
+               _vertex(ring, i, j), _vertex(ring, i + 1, j))
+    fn = w * f.dot(n) * n
+    return fn, r.cross(fn)
+
+
+@ti.func
+def _panel_forces(p, i, j, nc, ns, rho, X: ti.template(), ring: ti.template(),
+                  mid: ti.template(), mid_d: ti.template(), u_ind: ti.template(), q0,
+                  vinf: ti.template(), gamma: ti.template(), normal: ti.template(), symmetric,
+                  model):
     """The normal load (module docstring) of panel p = (i, j): the normal parts of the forces
     of its spanwise bound line and of its shares of its two chordwise segments, each with
-    its net strength, along the panel's own normal; with the suction analogy, plus the
-    magnitude of its strip's suction when p is in the leading-edge row. Returns (force,
-    moment about the origin, the leading-edge point the suction acts at, the suction's
-    magnitude)."""
+    its net strength, along the panel's own normal. Returns (force, moment about the origin,
+    the midpoint of its spanwise line, and with the suction analogy in the leading-edge row
+    the signed suction to add along the normal, else 0)."""
     n = _normal(normal, p)
     f, r = _line_force(i, j, ns, rho, ring, mid, mid_d, u_ind, q0, vinf, gamma)
-    fn = f.dot(n) * n
-    force = fn
-    moment = r.cross(fn)
+    force = f.dot(n) * n
+    moment = r.cross(force)
     g = gamma[p]
-    # chordwise segment at station j (ring vertex (i, j) -> (i + 1, j)): the right side of
-    # ring (i, j - 1), the left of ring (i, j), net strength G_i(j-1) - G_ij; shared half and
-    # half with the neighbour, whole at a free edge, none at a root on the mirror plane
-    a = _vertex(ring, i, j)
-    b = _vertex(ring, i + 1, j)
-    w = 1.0
+    # the edge at station j (the right side of ring (i, j - 1), the left of ring (i, j)): net
+    # strength G_i(j-1) - G_ij, half on each neighbour, whole at a free edge, none at a root
+    # on the mirror plane (judged on the flat grid, which the camber does not lift)
+    w_left = 1.0
     g_left = 0.0
     if j > 0:
-        w = 0.5
+        w_left = 0.5
         g_left = gamma[p - 1]
-    elif symmetric != 0 and ti.abs(a[1]) + ti.abs(b[1]) <= ON_MIRROR * (b - a).norm():
-        w = 0.0
-    if w != 0.0:
-        f2, r2 = _kj(rho * (g_left - g), vinf, u_ind, mid, mid_d,
-                     q0 + nc * ns + i * (ns + 1) + j, a, b)
-        fn2 = w * f2.dot(n) * n
-        force += fn2
-        moment += r2.cross(fn2)
-    # chordwise segment at station j + 1, net strength G_ij - G_i(j+1)
-    w = 1.0
+    elif symmetric != 0 and ti.abs(X[1, i, 0]) + ti.abs(X[1, i + 1, 0]) <= ON_MIRROR * ti.sqrt(
+            (X[0, i + 1, 0] - X[0, i, 0]) ** 2 + (X[2, i + 1, 0] - X[2, i, 0]) ** 2):
+        w_left = 0.0
+    if w_left != 0.0:
+        f2, m2 = _edge_force(i, j, nc, ns, rho, ring, mid, mid_d, u_ind, q0, vinf,
+                             g_left - g, w_left, n)
+        force += f2
+        moment += m2
+    # the edge at station j + 1: net strength G_ij - G_i(j+1)
+    w_right = 1.0
     g_right = 0.0
     if j + 1 < ns:
-        w = 0.5
+        w_right = 0.5
         g_right = gamma[p + 1]
-    f3, r3 = _kj(rho * (g - g_right), vinf, u_ind, mid, mid_d,
-                 q0 + nc * ns + i * (ns + 1) + j + 1, _vertex(ring, i, j + 1),
-                 _vertex(ring, i + 1, j + 1))
-    fn3 = w * f3.dot(n) * n
-    force += fn3
-    moment += r3.cross(fn3)
+    f3, m3 = _edge_force(i, j + 1, nc, ns, rho, ring, mid, mid_d, u_ind, q0, vinf,
+                         g - g_right, w_right, n)
+    force += f3
+    moment += m3
     suction = 0.0
     if model == SUCTION_ANALOGY and i == 0:
-        # the strip's suction: the in-plane parts of its spanwise lines' forces, summed
+        # the strip's suction: the in-plane parts of its spanwise lines' forces, summed, along
+        # the leading edge's forward normal in the wing's plane (the edge-normal suction; an
+        # in-plane force that points aft is no suction)
         s = ti.Vector([0.0, 0.0, 0.0])
         for L in range(nc):
             fl, _ = _line_force(L, j, ns, rho, ring, mid, mid_d, u_ind, q0, vinf, gamma)
             nl = _normal(normal, L * ns + j)
             s += fl - fl.dot(nl) * nl
-        suction = s.norm()
+        fwd = n.cross(_vertex(ring, 0, j + 1) - _vertex(ring, 0, j))
+        aft = _vertex(ring, 1, j) + _vertex(ring, 1, j + 1) - _vertex(ring, 0, j) \
+            - _vertex(ring, 0, j + 1)
+        if fwd.dot(aft) > 0.0:
+            fwd = -fwd
+        suction = ti.max(s.dot(fwd) / fwd.norm(), 0.0)
+        # on the side of the leading-edge line's own normal force, which vanishes with it
+        if f.dot(n) < 0.0:
+            suction = -suction
     return force, moment, r, suction
 
 
@@ -237,8 +257,8 @@ def load_loop(X: ti.template(), lift: ti.template(), ring: ti.template(), mid: t
         if model == KUTTA_JOUKOWSKI:
             f, m = _ring_forces(p, i, j, nc, ns, rho, ring, mid, mid_d, u_ind, q0, vinf, gamma)
         else:
-            f, m, le, suction = _panel_forces(p, i, j, nc, ns, rho, ring, mid, mid_d, u_ind,
-                                              q0, vinf, gamma, normal, symmetric, model)
+            f, m, le, suction = _panel_forces(p, i, j, nc, ns, rho, X, ring, mid, mid_d,
+                                              u_ind, q0, vinf, gamma, normal, symmetric, model)
         dphi = gamma[p] - gamma_prev[p]
         if i > 0:
             dphi += gamma[p - ns] - gamma_prev[p - ns]
@@ -254,11 +274,8 @@ def load_loop(X: ti.template(), lift: ti.template(), ring: ti.template(), mid: t
         f += fu
         m += centre.cross(fu)
         if suction != 0.0:
-            # Polhamus: the suction's magnitude turned onto the normal, on the side of the
-            # leading-edge panel's normal force
+            # Polhamus: the suction turned onto the normal
             fs = suction * n
-            if f.dot(n) < 0.0:
-                fs = -fs
             f += fs
             m += le.cross(fs)
         for k in ti.static(range(3)):

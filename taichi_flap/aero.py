@@ -29,7 +29,7 @@ wake behind the trailing edge (TE) is, in order:
   spanwise). Of the literature's remedies this one keeps the wake's topology (a Kutta edge
   that switches to the leading edge would change it, and with it the state of a Floquet
   map) and the paper's two time scales (shedding every step, as PteraSoftware does, costs
-  a wake 50 times longer at T/1000: 15 times the tumble's run time at T/200); what it drops
+  a wake 50 times longer at T/1000: 14 times the tumble's run time at T/200); what it drops
   is at most (f dt + tau / 2) |v_inf + u_TE - v_TE|, which vanishes with the shedding
   interval and the step, so it converges to every-step shedding (tools/shed_reversal.py:
   the tumble's pitch after its first period 112.0 / 105.5 / 102.4 deg with rows shed at
@@ -200,9 +200,10 @@ class AeroLoads:
     collocation points and midpoints summed by this evaluation, and that of the far rows
     after the next shedding; None where the evaluation extrapolated it or did not split the
     wake (the multi-rate sum of the module docstring; committed by ``advance``).
-    vertex_velocity: (3, nc+1, ns+1) the flat grid's velocities Xd, m/s, and load_scale: the
-    wing's quasi-steady force scale, N (taichi_flap/health.py): what ``advance`` gives the
-    run's health.
+    vertex_velocity: (3, nc+1, ns+1) the flat grid's velocities Xd, m/s; load_scale: the
+    wing's quasi-steady force scale, N, and circulation_scale: V c, m^2/s (the largest vertex
+    speed relative to the air times the mean chord): what ``advance`` gives the run's health
+    (taichi_flap/health.py).
     """
 
     gamma: np.ndarray
@@ -217,6 +218,7 @@ class AeroLoads:
     far_wake_next: np.ndarray | None = None
     vertex_velocity: np.ndarray | None = None
     load_scale: float = 0.0
+    circulation_scale: float = 0.0
 
     def moment_about(self, point) -> np.ndarray:
         """Total moment (3,) about ``point`` (3,) in the aero frame, N m."""
@@ -418,7 +420,8 @@ class VortexLattice:
     # ------------------------------------------------------------------ the two operations
     def evaluate(self, X, Xd, camber=None) -> AeroLoads:
         """Circulation and loads for panel vertices X (3, nc+1, ns+1), m, moving with Xd, m/s,
-        one step dt after the last committed one. Changes no state.
+        one step dt after the last committed one. Changes no state of the solution (it
+        records the largest |Gamma| for the run's health, taichi_flap/health.py).
 
         X, Xd are the flat plate's grid; camber, when given, is the pair (cz_ring (2, nc+1,
         ns+1), cz_pan (5, nc*ns)) of kernels/geometry.py: the camber surface's height along
@@ -428,7 +431,7 @@ class VortexLattice:
         """
         X, Xd = self._check_grid(X), self._check_grid(Xd)
         cz_ring, cz_pan = self.flat if camber is None else self._check_camber(camber)
-        scale = self._load_scale(X, Xd)
+        scale = self._scales(X, Xd)
         nc, ns = self.nc, self.ns
         npan = nc * ns
         # the end of the nascent row (module docstring): f dt of the fluid's travel past the
@@ -466,7 +469,7 @@ class VortexLattice:
             return self._totals(small.gamma.copy(), small.force.copy(), small.moment.copy(),
                                 small.ring.copy(), small.shed_line.copy(), line_c2, t,
                                 *self._far_result(mode, small.far_out, small.far_next),
-                                Xd, scale)
+                                Xd, *scale)
         ring = np.empty((3, nc + 1, ns + 1))
         shed_line = np.empty((3, ns + 1))
         fp = np.empty((3, npan))
@@ -493,7 +496,7 @@ class VortexLattice:
                           self.area, self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.u,
                           fp, mp, self.parallel_self_sum)
         return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t,
-                            *self._far_result(mode, far_out, far_next), Xd, scale)
+                            *self._far_result(mode, far_out, far_next), Xd, *scale)
 
     def _far_plan(self) -> tuple[int, float, int, int, int]:
         """How the evaluation of the step after the last committed one sums the far wake
@@ -546,11 +549,13 @@ class VortexLattice:
         self._small = b
         return b
 
-    def _load_scale(self, X, Xd) -> float:
-        """The quasi-steady force scale rho S (pi V^2 + (pi / 4) c a), N, of the grid X moving
-        with Xd (taichi_flap/health.py): V the largest vertex speed relative to the air far
-        away, a the largest vertex acceleration since the committed step (before the first,
-        the start's: from rest in the air to Xd in one step)."""
+    def _scales(self, X, Xd) -> tuple[float, float]:
+        """The health's scales of the grid X moving with Xd (taichi_flap/health.py): the
+        quasi-steady force rho S (pi V^2 + (pi / 4) c a), N, and the circulation V c, m^2/s;
+        V the largest vertex speed relative to the air far away, a the largest vertex
+        acceleration since the committed step (before the first, the start's: from rest in
+        the air to Xd in one step), S and c the wing's area and mean chord (from the first
+        grid, a flat plate's: checkpointed, so that a resumed run keeps them to the bit)."""
         if self.wing_size is None:
             d1 = X[:, 1:, 1:] - X[:, :-1, :-1]
             d2 = X[:, :-1, 1:] - X[:, 1:, :-1]
@@ -563,10 +568,11 @@ class VortexLattice:
         # before the first commit the wing was at rest in the air: a start is impulsive
         before = self.v_inf[:, None, None] if self.xd_prev is None else self.xd_prev
         a = np.sqrt(np.max(np.sum((Xd - before) ** 2, axis=0))) / self.cfg.dt
-        return float(self.cfg.rho * area * (math.pi * v * v + 0.25 * math.pi * chord * a))
+        return (float(self.cfg.rho * area * (math.pi * v * v + 0.25 * math.pi * chord * a)),
+                float(v * chord))
 
     def _totals(self, gamma, fp, mp, ring, shed_line, line_c2, t, far_wake=None,
-                far_wake_next=None, xd=None, scale=0.0) -> AeroLoads:
+                far_wake_next=None, xd=None, scale=0.0, g_scale=0.0) -> AeroLoads:
         """The evaluation's AeroLoads from its circulation and per-panel loads (the mirror
         half added when symmetric); NumericalError on a non-finite result."""
         force = fp.sum(axis=1)
@@ -578,11 +584,11 @@ class VortexLattice:
         if not (np.isfinite(gamma).all() and np.isfinite(force).all()
                 and np.isfinite(moment).all()):
             raise NumericalError(self.steps, t, "non-finite circulation or load")
-        # the health's record of this step's evaluations (nothing reads it back into the
-        # solution: evaluate changes no state of the lattice's)
+        # the health's record of this step's evaluations: the one state an evaluation
+        # changes, which nothing reads back into the solution
         self.g_step = max(self.g_step, float(np.abs(gamma).max()))
         return AeroLoads(gamma, fp, mp, force, moment, ring, shed_line, line_c2, far_wake,
-                         far_wake_next, None if xd is None else xd.copy(), scale)
+                         far_wake_next, None if xd is None else xd.copy(), scale, g_scale)
 
     def advance(self, result: AeroLoads) -> None:
         """Commit an evaluated step: circulation history, shedding, roll-up, convection.
@@ -632,13 +638,27 @@ class VortexLattice:
         committed one, which the loops commit before a corrector evaluates)."""
         scale = result.load_scale
         ratio = float(np.linalg.norm(result.force)) / scale if scale > 0.0 else 0.0
-        cond = (float(np.linalg.cond(self.A, 1)) if n_step % self.rollup_every == 0
-                and self.A.any() else None)
-        g = max(self.g_step, float(np.abs(result.gamma).max()))
+        cond = self._condition() if n_step % self.rollup_every == 0 else None
+        g = self.g_step
         self.g_step = 0.0
-        self.health.step(n_step, n_step * self.cfg.dt, g, ratio, cond)
+        self.health.step(n_step, n_step * self.cfg.dt, g, ratio, cond,
+                         float(result.circulation_scale))
         if result.vertex_velocity is not None:
             self.xd_prev = result.vertex_velocity
+
+    def _condition(self) -> float | None:
+        """The 1-norm condition number of the last evaluation's influence matrix, estimated by
+        LAPACK's dgecon on its LU factors (a solve's cost, O(n^2) past the factorisation);
+        None for a matrix not yet filled."""
+        from scipy.linalg import lapack
+
+        if not self.A.any():
+            return None
+        lu, _, info = lapack.dgetrf(self.A)
+        if info != 0:
+            return math.inf
+        rcond, _ = lapack.dgecon(lu, np.abs(self.A).sum(axis=0).max(), norm="1")
+        return 1.0 / rcond if rcond > 0.0 else math.inf
 
     def _te_velocity(self) -> np.ndarray:
         """The induced velocity (3, ns+1) at the trailing-edge vertices of the last roll-up
@@ -732,8 +752,11 @@ class VortexLattice:
         out = {k: getattr(self, k).copy() for k in self._STATE_ARRAYS}
         out.update({k: np.array(int(getattr(self, k))) for k in self._STATE_INTS})
         out.update(self.health.state())
+        out["g_step"] = np.array(self.g_step)
         if self.xd_prev is not None:
             out["xd_prev"] = self.xd_prev.copy()
+        if self.wing_size is not None:
+            out["wing_size"] = np.array(self.wing_size)
         if self.last is not None:
             out.update({f"last.{f.name}": np.array(getattr(self.last, f.name))
                         for f in dataclasses.fields(AeroLoads)
@@ -753,7 +776,10 @@ class VortexLattice:
             v = int(state[k])
             setattr(self, k, bool(v) if k == "moved_shed" else v)
         self.health.restore(state)
+        self.g_step = float(state["g_step"])
         self.xd_prev = np.array(state["xd_prev"]) if "xd_prev" in state else None
+        self.wing_size = tuple(float(v) for v in state["wing_size"]) \
+            if "wing_size" in state else None
         self.last = (AeroLoads(**{f.name: np.array(state[f"last.{f.name}"])
                                   for f in dataclasses.fields(AeroLoads)
                                   if f"last.{f.name}" in state})

@@ -26,6 +26,7 @@ import numpy as np
 
 from . import aero, camber, integrate, multibody as mb, trajectory, wing
 from .errors import NumericalError
+from .health import HealthError
 from .monitor import Monitor, checkpoint_entries, loop_state, restore_loop
 
 JOINTS = ("th_a", "beta", "eta", "th")
@@ -380,7 +381,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
     wall = lambda: wall_before + time.perf_counter() - t_wall
     health = None if cp.vl is None else cp.vl.health
     if health is not None:
-        health.origin = n_warm
+        health.origin, health.origin_t = n_warm, n_warm * dt
     partial = lambda: summarise(sc, table[:done], cols, wall(), None, health)
     ff_state = {} if not pre_run else {"ff_table": np.array(tors.ff_table),
                                        "pre_run_s": pre_run}
@@ -450,22 +451,26 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
             if not free[:3].any():
                 q_new[:3], qd_new[:3] = held_thorax(sc, t + dt)
         except NumericalError as exc:
-            error = (f"step {n - n_warm} (t = {t:.6g} s, counted from the start of the "
+            # a health limit names its own step (a jump is judged a step late)
+            step, when = ((exc.step, exc.t) if isinstance(exc, HealthError)
+                          else (n - n_warm, t))
+            error = (f"step {step} (t = {when:.6g} s, counted from the start of the "
                      f"recording): {exc.what}")
             break
         if recording:
             table[n - n_warm] = record_row(sc, n - n_warm, t, record)
             done = n - n_warm + 1
-            if health is not None and done > 1 and (done - 1) % sc.steps_per_period == 0:
+            if (health is not None and not hold and done > 1
+                    and (done - 1) % sc.steps_per_period == 0):
                 # the period just closed: its energy balance (taichi_flap/health.py)
                 bal = energy_balance(sc, table[done - 1 - sc.steps_per_period:done], cols)
                 rel = bal["relative_residual"]
                 try:
                     health.check("energy", abs(rel) if rel is not None else 0.0,
-                                 n_warm + done - 1, t)
+                                 n_warm + done - 1, t + health.origin_t)
                 except NumericalError as exc:
-                    error = (f"step {done - 1} (t = {t:.6g} s, counted from the start of the "
-                             f"recording): {exc.what}")
+                    error = (f"step {exc.step} (t = {exc.t:.6g} s, counted from the start of "
+                             f"the recording): {exc.what}")
                     break
         q, qd = q_new, qd_new
         if progress is not None:

@@ -13,28 +13,32 @@ four quantities are watched, each dimensionless:
   away, a its largest acceleration since the committed step (a start from rest: V / dt), S
   the wing's area and c its mean chord: the lift of the whole wing at 90 deg on thin-airfoil
   theory's slope 2 pi, plus a 2D plate's added mass rho pi c^2 / 4 per span times a. The
-  shipped and validation scenes stay below 0.2 of it (measured 0.07-0.20, the largest at the
-  butterfly's stroke reversals);
+  shipped and validation scenes stay below 0.2 of it (measured 0.003-0.20, the largest at
+  the butterfly's stroke reversals);
 - ``circulation_jump``: a committed step's largest |Gamma| (over all its evaluations, the
-  corrector's too) over the larger of its two neighbours' (and of 1e-3 of the run's largest:
-  a circulation through zero is no jump). The shipped scenes reach 1.12 (the untrimmed free
+  corrector's too) over the larger of its two neighbours' (and of 1e-3 of the run's largest
+  or of the motion's V c: a circulation through zero, or a round-off circulation, is no
+  jump). The shipped scenes reach 1.12 (the untrimmed free
   flight at T/200; 1.01 elsewhere);
-- ``condition``: the 1-norm condition number of the influence matrix over its value at the
-  run's first check, computed every ``rollup_every`` committed steps (60 us a check on the
-  butterfly's 40 panels, 1 % of a step at the default rate): rings that overlap (a nascent
+- ``condition``: the 1-norm condition number of the influence matrix (LAPACK's estimate on
+  its LU factors) over its value at the run's first check, computed every ``rollup_every``
+  committed steps (about 30 us a check on the butterfly's 40 panels): rings that overlap (a nascent
   row folded over the wing) make it grow by orders of magnitude (77 times in the tumble of
   scenes/tumble.yaml before the shed line was kept off the wing), a moving wing by at most
   1.3 times in the shipped scenes;
 - ``energy``: a butterfly period's energy-balance residual over its gross work
   (flight.energy_balance: the change of the mechanical energy against the work of the joints'
-  torques and of the air), |delta_E - W| / sum |W|. The integration leaves O(dt^2) of it:
-  at T/200 at most 6e-4 on the shipped scenes, 2e-5 at the paper's T/1000.
+  torques and of the air), |delta_E - W| / sum |W|, where it closes: not for a free flight
+  held on its warm-up path (flight.run's hold), whose holding force works. The integration
+  leaves O(dt^2) of it: 2e-5 on the free flights at T/1000, 6e-4 at T/200 (a prescribed
+  tethered run's is round-off).
 
 Each has a soft limit (the run finishes, and says so on one line and in summary.json's
 ``health``) and a hard one (the run stops there with a NumericalError naming the step and the
 quantity; what was computed is written, and the command exits 1). The hard limits sit 30 to
-100 times above what the shipped scenes reach, the soft ones 3 to 10 times (the energy's: the
-issue's acceptance of 0.1 %); docs/method.md ("Run health") has the table.
+100 times above what the shipped scenes reach, the soft ones 3 to 10 times (the energy's,
+0.1 % of the gross work, 50 times above the free flights' at their T/1000 and 1.7 times at
+T/200); docs/method.md ("Run health") has the table.
 """
 from __future__ import annotations
 
@@ -67,12 +71,17 @@ JUMP_FLOOR = 1e-3
 NO_STEP = -2 ** 62
 
 
+class HealthError(NumericalError):
+    """A hard health limit passed: step and t are the health's (counted from its origin)."""
+
+
 class Health:
     """The running record of a run's health quantities (module docstring): their largest
     values with the step of each, and the first step past each soft limit."""
 
-    def __init__(self, origin: int = 0):
-        self.origin = origin           # the step reported as 0 (a butterfly's release)
+    def __init__(self, origin: int = 0, origin_t: float = 0.0):
+        # the step reported as 0 and its time (a butterfly's release)
+        self.origin, self.origin_t = origin, origin_t
         self.largest = {k: 0.0 for k in LIMITS}
         self.largest_step = {k: None for k in LIMITS}
         self.soft_step = {k: None for k in LIMITS}
@@ -88,19 +97,20 @@ class Health:
         lim = LIMITS[name]
         step -= self.origin
         if not value <= lim.hard:         # NaN too
-            raise NumericalError(step, t, f"health: {lim.what} is {value:.3g}, past its hard "
-                                          f"limit {lim.hard:g} ({name}; docs/method.md)")
+            raise HealthError(step, t - self.origin_t, f"health: {lim.what} is {value:.3g}, "
+                              f"past its hard limit {lim.hard:g} ({name}; docs/method.md)")
         if value > self.largest[name]:
             self.largest[name], self.largest_step[name] = float(value), int(step)
         if value > lim.soft and self.soft_step[name] is None:
             self.soft_step[name], self.soft_value[name] = int(step), float(value)
 
     def step(self, step: int, t: float, g_max: float, load_ratio: float,
-             cond: float | None) -> None:
-        """A committed step: its largest |Gamma| over its evaluations (m^2/s), its load over
-        the quasi-steady scale, and the influence matrix's condition number where it was
-        computed (None where not). The jump is judged one step late, when both neighbours
-        are known: that of step - 1."""
+             cond: float | None, g_scale: float = 0.0) -> None:
+        """A committed step at time t (s): its largest |Gamma| over its evaluations (m^2/s),
+        its load over the quasi-steady scale, the influence matrix's condition number where
+        it was computed (None where not), and the motion's circulation scale V c (m^2/s),
+        of which JUMP_FLOOR is the least circulation a jump is judged against. The jump is
+        judged one step late, when both neighbours are known: that of step - 1."""
         self.check("load", load_ratio, step, t)
         if cond is not None:
             if self.cond0 == 0.0:
@@ -109,7 +119,7 @@ class Health:
         self.g_run = max(self.g_run, g_max)
         if self.steps >= 2:
             prev, mid = self.g_last
-            around = max(prev, g_max, JUMP_FLOOR * self.g_run)
+            around = max(prev, g_max, JUMP_FLOOR * max(self.g_run, g_scale))
             if around > 0.0:
                 self.check("circulation_jump", mid / around, step - 1, t)
         self.g_last = np.array([self.g_last[1], g_max])

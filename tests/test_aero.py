@@ -73,15 +73,20 @@ def test_shed_rows_carry_the_trailing_edge_circulation_of_their_shedding():
     np.testing.assert_array_equal(strengths, np.array(te_history[::-1]))
 
 
-def test_symmetric_half_model_equals_the_full_model():
+@pytest.mark.parametrize("loads", ["kutta_joukowski", "normal", "suction_analogy"])
+def test_symmetric_half_model_equals_the_full_model(loads):
     """Solving one half with image vortices reproduces the full-span model to 1e-10: total
     force and moment (lateral parts zero) and each panel's circulation, through a free-wake
     flapping run (the roll-up's sum in double precision: in mixed, float32 rounding breaks
-    the full model's symmetry at about 1e-9)."""
+    the full model's symmetry at about 1e-9), in every load model. The flapping half wing's
+    root lies on the mirror plane with its normal tilted: its root edge carries no net
+    vorticity (its image cancels it), which the normal models must see (kernels/loads.py's
+    ON_MIRROR; taken as a free edge it adds a force the full model does not have)."""
     double = {**BASE["wake"], "rollup_precision": "double"}
-    sc_h, vl_h, X_h = make(wake=double)
-    full = {**BASE, "wake": double, "wing": {**BASE["wing"], "symmetric": False,
-                                             "panels": {"chordwise": 3, "spanwise": 10}}}
+    sc_h, vl_h, X_h = make(wake=double, loads=loads)
+    full = {**BASE, "wake": double, "loads": loads,
+            "wing": {**BASE["wing"], "symmetric": False,
+                     "panels": {"chordwise": 3, "spanwise": 10}}}
     sc_f = scene.parse(full)
     vl_f, X_f = simulate.build(sc_f)
     for n in range(10):

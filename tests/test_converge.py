@@ -325,3 +325,28 @@ def test_a_study_file_plans_its_levels_and_a_malformed_one_names_its_key(tmp_pat
     assert len(err) == 1 and "study.metric" in err[0] and str(bad) in err[0]
     for shipped in sorted((SCENES / "convergence").glob("*.yaml")):
         assert len(study.plan_file(shipped).levels) >= 3, shipped
+
+
+def test_a_level_past_a_hard_health_limit_is_a_failed_point(tmp_path, capsys):
+    """A study whose one level is the degenerate heave of tests/test_health.py (2 chords at
+    k = 50, 6 steps a period, a 1e-9 core: its load passes 20 times its quasi-steady scale at
+    step 11) and whose other is a resolved heave (0.05 chords at k = 0.5): the study runs
+    both, reports the failed one with the health's message and leaves it out (exit 1), the
+    other keeps its value."""
+    import yaml
+    from test_health import DEGENERATE_HEAVE
+
+    p = tmp_path / "heave.yaml"
+    p.write_text(yaml.safe_dump(DEGENERATE_HEAVE))
+    out = tmp_path / "study"
+    argv = ["converge", str(p), "--vary", "motion.reduced_frequency=0.5,50",
+            "--vary", "motion.amplitude=0.05,2.0", "--metric", "final.CL", "--workers", "1",
+            "-o", str(out), "--quiet"]
+    assert cli.main(argv) == 1
+    err = capsys.readouterr().err
+    assert "failed" in err and "health" in err and "hard limit" in err
+    levels = json.loads((out / "convergence.json").read_text())["levels"]
+    errors = [lv["error"] for lv in levels]
+    assert sum(e is not None for e in errors) == 1
+    assert "quasi-steady scale" in next(e for e in errors if e)
+    assert all(lv["metrics"]["final.CL"] is not None for lv in levels if lv["error"] is None)

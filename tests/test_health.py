@@ -81,12 +81,22 @@ def test_past_a_soft_limit_the_run_finishes_and_says_so_on_one_line(tmp_path, ca
 def test_a_jump_of_the_circulation_is_judged_against_both_neighbours():
     """A step whose largest |Gamma| is 5 times its neighbours' is past the soft limit (3),
     judged when the next step is known; a circulation that steps up and stays (a start, a
-    change of regime) is no jump; one 40 times its neighbours' stops the run (hard 30)."""
+    change of regime) is no jump, nor is round-off against the motion's circulation scale;
+    one 40 times its neighbours' stops the run (hard 30)."""
     h = health.Health()
-    for n, g in enumerate([1.0, 1.0, 5.0, 1.0, 1.0, 2.5, 2.5, 2.5]):
+    for n, g in enumerate([1.0, 1.0, 5.0, 1.0, 1.0]):
         h.step(n, 0.01 * n, g, 0.1, None)
     assert h.summary()["circulation_jump"]["first_past_soft"] == 2
     assert h.summary()["circulation_jump"]["largest"] == pytest.approx(5.0)
+    h = health.Health()
+    for n, g in enumerate([0.0, 0.0, 1.0, 5.0, 5.0, 2.5, 2.5, 2.5]):
+        h.step(n, 0.01 * n, g, 0.1, None)
+    assert h.summary()["ok"] is True
+    # round-off circulations (a flat wing at zero incidence) are judged against V c
+    h = health.Health()
+    for n, g in enumerate([1e-17, 1e-16, 1e-18, 4e-17]):
+        h.step(n, 0.01 * n, g, 0.0, None, g_scale=1.0)
+    assert h.summary()["ok"] is True
     h = health.Health()
     with pytest.raises(NumericalError, match="step 2 .*hard limit 30"):
         for n, g in enumerate([1.0, 1.0, 40.0, 1.0]):

@@ -96,6 +96,7 @@ def _resume_matches(tmp_path, uninterrupted, scene, overrides, stop_at):
     res = api.run(scene, overrides, outdir=out, resume=True)
     assert not res.interrupted and res.summary["complete"]
     assert np.array_equal(res.table, full.table)                     # bitwise
+    assert res.summary["health"] == full.summary["health"]           # to the bit too
     assert (out / "timeseries.csv").read_bytes() == (full_dir / "timeseries.csv").read_bytes()
     assert not (out / run_folder.CHECKPOINT).exists()
     # the snapshots taken before the stop and after it, bit for bit
