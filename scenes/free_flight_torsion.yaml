@@ -39,8 +39,13 @@ kinematics:
     eta: {mean: 0.0, cos: [0.0, 2.0]}
     th: {mean: 5.0, cos: [15.0]}
 thorax: {x: 0.0, z: 0.0, pitch_deg: 20.0, xd: 1.0, zd: 0.0}
+# Resolution, measured (docs/converge.md, "The shipped resolution"): T/1000 steps and a row
+# shed every T/100; the pitch after the first period then moves by 0.3 deg at T/2000, but
+# by 2.8 deg with a row every T/200 (0.6 deg for the torsion wing): this untrimmed flight's
+# pitch-up is the most sensitive regime there is. The paper's resolution:
+# wake.shed_per_period: 20 (8.4 deg from T/100 here).
 time: {steps_per_period: 1000, periods: 1, warmup_periods: 2}
-wake: {shed_per_period: 20, periods: 2}
+wake: {shed_per_period: 100, periods: 2}
 torsion:
   stiffness: 6.0e-4
   damping_ratio: 0.7

@@ -63,6 +63,10 @@ thorax:
       sin: [-5.203903475728798, 1.13919480880153, -1.0342515665357346, -0.23299812836825265, 0.08130775924296163,
         0.030255422907717704, -0.006749237568161349, -0.007149411524789181, -0.00011091871907125745,
         0.0010304230725889563, -0.0012041952479331464, -0.0012240003316593565]
+# Resolution: the paper's (T/1000, a row every T/20), at which this orbit was trimmed. It is
+# not converged in the shedding: with a row every T/100 (the free flights' measured
+# resolution, docs/converge.md) the same parameters give a first-period pitch 6.6 deg lower
+# (32.8 against 39.4 deg for periodic_flight), so the orbit must be searched again there.
 time: {steps_per_period: 1000, periods: 10, warmup_periods: 2}
 wake: {shed_per_period: 20, periods: 2}
 search:

@@ -61,6 +61,10 @@ thorax:
       sin: [-4.070463910952717, 0.17708341057801189, -0.9089044553722185, -0.11284343862326245, 0.07070254250163303,
         0.01861533829291674, -0.0024871484247095026, -0.003708332904742423, -0.00040324366340158975,
         0.00036081963718413875, -0.0009798720927797155, -0.0005703240651857525]
+# Resolution: the paper's (T/1000, a row every T/20), at which this orbit was trimmed. It is
+# not converged in the shedding: with a row every T/100 (the free flights' measured
+# resolution, docs/converge.md) the same parameters give a first-period pitch 6.6 deg lower
+# (32.8 against 39.4 deg for periodic_flight), so the orbit must be searched again there.
 time: {steps_per_period: 1000, periods: 2, warmup_periods: 2}
 wake: {shed_per_period: 20, periods: 2}
 search:

@@ -33,8 +33,13 @@ kinematics:
     eta: {mean: 0.0, cos: [0.0, 2.0]}
     th: {mean: 5.0, sin: [-15.0]}
 thorax: {x: 0.0, z: 0.0, pitch_deg: 28.1}
-time: {steps_per_period: 1000, periods: 2, warmup_periods: 2}
-wake: {shed_per_period: 20, periods: 2}
+# Resolution, measured (docs/converge.md, "The shipped resolution"): T/200 steps, a row shed
+# every T/50 (the wake rolled up and its far rows summed at the wing every step, their
+# default); mean and peak L, D and M are then within 0.5 % of the finest levels (T/2000; a
+# row every step).
+# The paper's resolution: time.steps_per_period: 1000 with wake.shed_per_period: 20.
+time: {steps_per_period: 200, periods: 2, warmup_periods: 2}
+wake: {shed_per_period: 50, periods: 2}
 torsion:
   stiffness: 6.0e-4          # K, N m/rad (sec. 5.1)
   damping_ratio: 0.7         # zeta, of the wing alone

@@ -13,8 +13,8 @@ four quantities are watched, each dimensionless:
   away, a its largest acceleration since the committed step (a start from rest: V / dt), S
   the wing's area and c its mean chord: the lift of the whole wing at 90 deg on thin-airfoil
   theory's slope 2 pi, plus a 2D plate's added mass rho pi c^2 / 4 per span times a. The
-  shipped and validation scenes stay below 0.2 of it (measured 0.003-0.20, the largest at
-  the butterfly's stroke reversals);
+  shipped and validation scenes stay below 0.4 of it (measured 0.003-0.37, the largest in
+  the untrimmed free flight's somersault, most at 0.1-0.2);
 - ``circulation_jump``: a committed step's largest |Gamma| (over all its evaluations, the
   corrector's too) over the larger of its two neighbours' (and of 1e-3 of the run's largest
   or of the motion's V c: a circulation through zero, or a round-off circulation, is no
@@ -30,15 +30,16 @@ four quantities are watched, each dimensionless:
   (flight.energy_balance: the change of the mechanical energy against the work of the joints'
   torques and of the air), |delta_E - W| / sum |W|, where it closes: not for a free flight
   held on its warm-up path (flight.run's hold), whose holding force works. The integration
-  leaves O(dt^2) of it: 2e-5 on the free flights at T/1000, 6e-4 at T/200 (a prescribed
-  tethered run's is round-off).
+  leaves a little of it: 2e-5 to 4e-4 a period on the free flights at their T/1000 (the
+  largest in the untrimmed flight's somersault), 6e-4 at T/200 (a prescribed tethered
+  run's is round-off).
 
 Each has a soft limit (the run finishes, and says so on one line and in summary.json's
 ``health``) and a hard one (the run stops there with a NumericalError naming the step and the
 quantity; what was computed is written, and the command exits 1). The hard limits sit 30 to
 100 times above what the shipped scenes reach, the soft ones 3 to 10 times (the energy's,
-0.1 % of the gross work, 50 times above the free flights' at their T/1000 and 1.7 times at
-T/200); docs/method.md ("Run health") has the table.
+0.1 % of the gross work, 2.5 times above the worst shipped period); docs/method.md ("Run
+health") has the table.
 """
 from __future__ import annotations
 

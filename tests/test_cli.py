@@ -202,7 +202,8 @@ def test_compare_overlays_runs_and_rejects_what_is_not_a_butterfly_run(tmp_path,
 
     base = scene_mod.merge(yaml.safe_load((SCENES / "free_flight.yaml").read_text()),
                            {"fluid": {"density": 0.0},
-                            "time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0}})
+                            "time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0},
+                            "wake": {"shed_per_period": 20}})
     api.run(base, outdir=tmp_path / "rigid")
     api.run(scene_mod.merge(base, {"torsion": {"feedforward": "inertial"}}),
             outdir=tmp_path / "torsion")

@@ -148,7 +148,8 @@ def test_tethered_aerodynamic_readings_are_the_engines_loads_on_both_wings():
     same loads, step by step."""
     from taichi_flap import multibody as mb
     sc = scene.load(SCENES / "tethered.yaml",
-                    {"time": {"steps_per_period": 40, "periods": 1, "warmup_periods": 0}})
+                    {"time": {"steps_per_period": 40, "periods": 1, "warmup_periods": 0},
+                     "wake": {"shed_per_period": 20}})
     run = flight.run(sc)
     idx = {c: i for i, c in enumerate(run.columns)}
     cp = flight.Coupled(sc)
@@ -167,7 +168,8 @@ def test_tethered_aerodynamic_readings_are_the_engines_loads_on_both_wings():
 
 def test_free_flight_starts_from_the_scenes_thorax_state_without_warm_up():
     sc = scene.load(SCENES / "free_flight.yaml",
-                    {"time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0}})
+                    {"time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0},
+                     "wake": {"shed_per_period": 20}})
     row = flight.run(sc).table[0]
     cols = {c: i for i, c in enumerate(flight.COLUMNS_COMMON)}
     assert row[cols["th_t"]] == pytest.approx(math.radians(20.0))
@@ -221,7 +223,7 @@ def test_free_flight_in_vacuum_puts_the_centre_of_mass_on_a_parabola():
 
 def test_multi_rate_far_wake_moves_the_tethered_loads_little():
     """The far wake summed at the wing every fifth step and extrapolated in between (the
-    scenes' default at 1000 steps a period; here 500 and 100 sums a period) against the
+    default at 1000 steps a period; here 500 and 100 sums a period, rows every T/20) against the
     whole wake summed every step: over a tethered period after one of warm-up, lift, drag
     and pitching moment move by less than 3e-3 of their peaks and their means by less than
     1e-4 of the mean magnitude (measured: 0.7e-3, 1.9e-3, 0.9e-3 and 2e-5, 3e-5, 1.5e-5; at
@@ -232,7 +234,7 @@ def test_multi_rate_far_wake_moves_the_tethered_loads_little():
     for sums in (500, 100):
         sc = scene.load(SCENES / "tethered.yaml", {
             "time": {"steps_per_period": 500, "periods": 1, "warmup_periods": 1},
-            "wake": {"far_sums_per_period": sums}})
+            "wake": {"far_sums_per_period": sums, "shed_per_period": 20}})
         assert sc.vortex.far_every == 500 // sums and sc.vortex.near_rows == 8
         r = flight.run(sc)
         assert r.error is None
@@ -272,5 +274,7 @@ def test_far_sums_keep_their_default_rate_when_the_roll_up_is_refined():
     that the roll-up study of scenes/convergence/ refines the roll-up alone (at 20 roll-ups
     a period, far sums as rare would extrapolate over 50 steps)."""
     for rollups in (20, 200, 1000):
-        sc = scene.load(SCENES / "tethered.yaml", {"wake": {"rollups_per_period": rollups}})
+        sc = scene.load(SCENES / "tethered.yaml", {"time": {"steps_per_period": 1000},
+                                                   "wake": {"rollups_per_period": rollups,
+                                                            "shed_per_period": 20}})
         assert sc.vortex.rollup_every == 1000 // rollups and sc.vortex.far_every == 5

@@ -8,7 +8,10 @@ T = 0.096          # scenes/tethered.yaml: one recorded period
 
 
 def _options(output, **extra):
-    return scene.load("scenes/tethered.yaml", {"output": output, **extra}).output
+    """The output options of scenes/tethered.yaml at the paper's resolution (T/1000, rows
+    every T/20), with the given output block and other overrides."""
+    base = {"time": {"steps_per_period": 1000}, "wake": {"shed_per_period": 20}}
+    return scene.load("scenes/tethered.yaml", scene.merge(base, {"output": output, **extra})).output
 
 
 def test_snapshot_times_gather_the_fields_and_the_videos():

@@ -24,7 +24,8 @@ WING = {
     "output": {"snapshots": {"every": 0.5}},
 }
 # the butterfly at 40 steps a period (a row shed every 2 steps), one warm-up period
-COARSE = {"time": {"steps_per_period": 40, "warmup_periods": 1, "periods": 1}}
+COARSE = {"time": {"steps_per_period": 40, "warmup_periods": 1, "periods": 1},
+          "wake": {"shed_per_period": 20}}
 
 
 def _stop_after(n):

@@ -234,7 +234,8 @@ def test_in_free_flight_the_rigid_feedforward_flies_the_rigid_run():
     within 1e-7 m and 1e-7 rad, the twist below 1e-7 rad (the iterations stop at 1e-6 of a
     step's change, and the two runs iterate different sets of coordinates: 1.6e-9 m after a
     period, growing with the flight's instability)."""
-    d = {"time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1}, **DOUBLE}
+    d = scene.merge({"time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1},
+                     "wake": {"shed_per_period": 20}}, DOUBLE)
     sc = scene.load(SCENES / "free_flight.yaml", d)
     rigid = _table(flight.run(sc, coupling="strong"))
     run = flight.run(scene.load(SCENES / "free_flight.yaml", scene.merge(d, {"torsion": {
@@ -366,7 +367,8 @@ def test_a_feedforward_folder_must_be_a_rigid_run_of_the_same_scene(tmp_path, ca
     """Not a rigid run (a torsion run's folder), another mode, other kinematics: exit 2."""
     base = scene.merge(yaml.safe_load((SCENES / "tethered.yaml").read_text()),
                        {"fluid": {"density": 0.0},
-                        "time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0}})
+                        "time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0},
+                        "wake": {"shed_per_period": 20}})
     api.run(scene.merge(base, {"torsion": {"feedforward": "none"}}), outdir=tmp_path / "tors")
     api.run(scene.merge(base, {"kinematics": {"joints": {"eta": {"mean": 1.0}}}}),
             outdir=tmp_path / "other")

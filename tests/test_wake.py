@@ -63,7 +63,8 @@ def test_material_vertices_move_with_the_local_velocity_at_second_order(shed_eve
 
 
 def test_the_tumble_flies_through_reversed_flow_with_its_books_balanced():
-    """scenes/tumble.yaml, the untrimmed free flight, at 200 steps a period: it pitches up and
+    """scenes/tumble.yaml, the untrimmed free flight, at 200 steps a period and the paper's
+    rows every T/20 (the scene ships T/1000 and T/100): it pitches up and
     over, and in its second period the trailing edge moves edge-first through the air. The
     shed line then keeps off the wing (kernels/geometry.py drops the upstream part of its
     travel along the last ring's chord), so the two periods close the energy balance to
@@ -75,7 +76,8 @@ def test_the_tumble_flies_through_reversed_flow_with_its_books_balanced():
     from conftest import SCENES
     from taichi_flap import flight
 
-    sc = scene.load(SCENES / "tumble.yaml", {"time": {"steps_per_period": 200}})
+    sc = scene.load(SCENES / "tumble.yaml", {"time": {"steps_per_period": 200},
+                                             "wake": {"shed_per_period": 20}})
     run = flight.run(sc)
     assert run.error is None
     assert abs(run.summary["energy"]["relative_residual"]) < 1e-3

@@ -1,7 +1,8 @@
 """Seconds per flapping period of the butterfly at the paper's resolution, and where they go.
 
-Both shipped scenes at their own settings: 1000 steps a period, 10 x 4 panels a wing, a
-wake row shed every T/20 and kept for two periods, the wake rolled up (the whole lattice's
+Both shipped scenes at the paper's settings (not their own, which issue 25 measured:
+T/200 and rows every T/50 tethered, T/1000 and rows every T/100 in free flight): 1000 steps
+a period, 10 x 4 panels a wing, a wake row shed every T/20 and kept for two periods, the wake rolled up (the whole lattice's
 velocity at every wake vertex and at the trailing edge) wake.rollups_per_period times a
 period (the butterfly's default: 200, every fifth step; extrapolated in between), the
 scenes' cores and load model (the header prints them). Each runs its two warm-up periods
@@ -53,7 +54,8 @@ from taichi_flap import flight, scene  # noqa: E402
 
 def load(name: str, spp: int, warmup: int = 2):
     return scene.load(ROOT / "scenes" / f"{name}.yaml",
-                      {"time": {"steps_per_period": spp, "periods": 1, "warmup_periods": warmup}})
+                      {"time": {"steps_per_period": spp, "periods": 1, "warmup_periods": warmup},
+                       "wake": {"shed_per_period": 20}})
 
 
 def recorded_period_seconds(sc, at_start=None) -> float:

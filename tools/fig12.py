@@ -7,8 +7,8 @@ refined.
                           [--refine] [--workers 2] [-o runs/fig12]
 
 Both scenes must share everything but the camber. --refine adds the pairs with the panels
-doubled both ways (8 x 20), the step halved (T/2000) and the shedding doubled (a row every
-T/40), each from the shipped level. Writes OUTDIR/fig12.png, OUTDIR/fig12.json (the means per
+doubled both ways (8 x 20), the step five times finer (T/1000) and the shedding doubled (a
+row every T/100), each from the shipped level (T/200, a row every T/50). Writes OUTDIR/fig12.png, OUTDIR/fig12.json (the means per
 level) and prints the table: mean L, D (mN) and M (uN m) flat and bending, and bending minus
 flat, beside the paper's three columns (experiment, flat, bending; Senda et al., sec. 4.3).
 """
@@ -31,8 +31,9 @@ PAPER = {"experiment": (2.4e-3, -2.5e-3, -0.056e-3), "flat": (0.3e-3, -2.9e-3, -
 LEVELS = {
     "shipped": {},
     "panels 8 x 20": {"wing": {"panels": {"chordwise": 8, "spanwise": 20}}},
-    "steps T/2000": {"time": {"steps_per_period": 2000}},
-    "rows every T/40": {"wake": {"shed_per_period": 40}},
+    "steps T/1000": {"time": {"steps_per_period": 1000},
+                     "wake": {"rollups_per_period": 200, "far_sums_per_period": 200}},
+    "rows every T/100": {"wake": {"shed_per_period": 100}},
 }
 
 

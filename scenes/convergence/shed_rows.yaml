@@ -1,6 +1,6 @@
-# Rows shed per period, 10 to 200 (the paper: 20, every T/20), on the tethered butterfly at
-# the paper's other settings (T/1000, 10 x 4 panels, a two-period wake, the wake rolled up
-# every T/200). h = 200 / rows. Run: python -m taichi_flap converge scenes/convergence/shed_rows.yaml
+# Rows shed per period, 10 to 200 (the paper: 20, every T/20; the shipped tethered scene: 50),
+# on the tethered butterfly at its other shipped settings (T/200, 10 x 4 panels, a two-period
+# wake, the wake rolled up and its far rows summed every step). h = 200 / rows. Run: python -m taichi_flap converge scenes/convergence/shed_rows.yaml
 study:
   scene: ../tethered.yaml
   vary:
