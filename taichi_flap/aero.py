@@ -200,10 +200,8 @@ class AeroLoads:
     collocation points and midpoints summed by this evaluation, and that of the far rows
     after the next shedding; None where the evaluation extrapolated it or did not split the
     wake (the multi-rate sum of the module docstring; committed by ``advance``).
-    vertex_velocity: (3, nc+1, ns+1) the flat grid's velocities Xd, m/s; load_scale: the
-    wing's quasi-steady force scale, N, and circulation_scale: V c, m^2/s (the largest vertex
-    speed relative to the air times the mean chord): what ``advance`` gives the run's health
-    (taichi_flap/health.py).
+    vertex_velocity: (3, nc+1, ns+1) the flat grid's velocities Xd, m/s, from which
+    ``advance`` gives the run's health its scales (taichi_flap/health.py).
     """
 
     gamma: np.ndarray
@@ -217,8 +215,6 @@ class AeroLoads:
     far_wake: np.ndarray | None = None
     far_wake_next: np.ndarray | None = None
     vertex_velocity: np.ndarray | None = None
-    load_scale: float = 0.0
-    circulation_scale: float = 0.0
 
     def moment_about(self, point) -> np.ndarray:
         """Total moment (3,) about ``point`` (3,) in the aero frame, N m."""
@@ -431,7 +427,8 @@ class VortexLattice:
         """
         X, Xd = self._check_grid(X), self._check_grid(Xd)
         cz_ring, cz_pan = self.flat if camber is None else self._check_camber(camber)
-        scale = self._scales(X, Xd)
+        if self.wing_size is None:
+            self.wing_size = self._wing_size(X)
         nc, ns = self.nc, self.ns
         npan = nc * ns
         # the end of the nascent row (module docstring): f dt of the fluid's travel past the
@@ -469,7 +466,7 @@ class VortexLattice:
             return self._totals(small.gamma.copy(), small.force.copy(), small.moment.copy(),
                                 small.ring.copy(), small.shed_line.copy(), line_c2, t,
                                 *self._far_result(mode, small.far_out, small.far_next),
-                                Xd, *scale)
+                                Xd)
         ring = np.empty((3, nc + 1, ns + 1))
         shed_line = np.empty((3, ns + 1))
         fp = np.empty((3, npan))
@@ -496,7 +493,7 @@ class VortexLattice:
                           self.area, self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.u,
                           fp, mp, self.parallel_self_sum)
         return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t,
-                            *self._far_result(mode, far_out, far_next), Xd, *scale)
+                            *self._far_result(mode, far_out, far_next), Xd)
 
     def _far_plan(self) -> tuple[int, float, int, int, int]:
         """How the evaluation of the step after the last committed one sums the far wake
@@ -549,30 +546,34 @@ class VortexLattice:
         self._small = b
         return b
 
-    def _scales(self, X, Xd) -> tuple[float, float]:
-        """The health's scales of the grid X moving with Xd (taichi_flap/health.py): the
-        quasi-steady force rho S (pi V^2 + (pi / 4) c a), N, and the circulation V c, m^2/s;
-        V the largest vertex speed relative to the air far away, a the largest vertex
-        acceleration since the committed step (before the first, the start's: from rest in
-        the air to Xd in one step), S and c the wing's area and mean chord (from the first
-        grid, a flat plate's: checkpointed, so that a resumed run keeps them to the bit)."""
-        if self.wing_size is None:
-            d1 = X[:, 1:, 1:] - X[:, :-1, :-1]
-            d2 = X[:, :-1, 1:] - X[:, 1:, :-1]
-            area = 0.5 * np.linalg.norm(np.cross(d1, d2, axis=0), axis=0).sum()
-            span = np.linalg.norm(X[:, 0, -1] - X[:, 0, 0])
-            area *= 1 + self.sym
-            self.wing_size = (area, area / ((1 + self.sym) * span) if span > 0 else 0.0)
+    def _wing_size(self, X) -> tuple[float, float]:
+        """(S, c): the wing's area (both halves when symmetric), m^2, and its mean chord, m,
+        of the flat grid X (the first one: checkpointed, so that a resumed run keeps them to
+        the bit)."""
+        d1 = X[:, 1:, 1:] - X[:, :-1, :-1]
+        d2 = X[:, :-1, 1:] - X[:, 1:, :-1]
+        area = 0.5 * np.linalg.norm(np.cross(d1, d2, axis=0), axis=0).sum()
+        span = np.linalg.norm(X[:, 0, -1] - X[:, 0, 0])
+        return (area * (1 + self.sym), area / span if span > 0 else 0.0)
+
+    def _scales(self, xd) -> tuple[float, float]:
+        """The health's scales of the committed step whose vertices move with xd (3, nc+1,
+        ns+1), m/s (taichi_flap/health.py): the quasi-steady force rho S (pi V^2 + (pi / 4) c
+        a), N, and the circulation V c, m^2/s; V the largest vertex speed relative to the air
+        far away, a the largest vertex acceleration since the step before (before the first,
+        the start's: from rest in the air to xd in one step)."""
         area, chord = self.wing_size
-        v = np.sqrt(np.max(np.sum((self.v_inf[:, None, None] - Xd) ** 2, axis=0)))
+        d = xd.reshape(3, -1)
+        rel = self.v_inf[:, None] - d
         # before the first commit the wing was at rest in the air: a start is impulsive
-        before = self.v_inf[:, None, None] if self.xd_prev is None else self.xd_prev
-        a = np.sqrt(np.max(np.sum((Xd - before) ** 2, axis=0))) / self.cfg.dt
-        return (float(self.cfg.rho * area * (math.pi * v * v + 0.25 * math.pi * chord * a)),
-                float(v * chord))
+        acc = d - (self.v_inf[:, None] if self.xd_prev is None else self.xd_prev.reshape(3, -1))
+        v = math.sqrt(np.einsum("ij,ij->j", rel, rel).max())
+        a = math.sqrt(np.einsum("ij,ij->j", acc, acc).max()) / self.cfg.dt
+        return (self.cfg.rho * area * (math.pi * v * v + 0.25 * math.pi * chord * a),
+                v * chord)
 
     def _totals(self, gamma, fp, mp, ring, shed_line, line_c2, t, far_wake=None,
-                far_wake_next=None, xd=None, scale=0.0, g_scale=0.0) -> AeroLoads:
+                far_wake_next=None, xd=None) -> AeroLoads:
         """The evaluation's AeroLoads from its circulation and per-panel loads (the mirror
         half added when symmetric); NumericalError on a non-finite result."""
         force = fp.sum(axis=1)
@@ -588,7 +589,7 @@ class VortexLattice:
         # changes, which nothing reads back into the solution
         self.g_step = max(self.g_step, float(np.abs(gamma).max()))
         return AeroLoads(gamma, fp, mp, force, moment, ring, shed_line, line_c2, far_wake,
-                         far_wake_next, None if xd is None else xd.copy(), scale, g_scale)
+                         far_wake_next, None if xd is None else xd.copy())
 
     def advance(self, result: AeroLoads) -> None:
         """Commit an evaluated step: circulation history, shedding, roll-up, convection.
@@ -636,13 +637,13 @@ class VortexLattice:
         |Gamma|, its load over the quasi-steady scale, and every rollup_every steps the
         influence matrix's 1-norm condition number (the matrix of the last evaluation: the
         committed one, which the loops commit before a corrector evaluates)."""
-        scale = result.load_scale
+        scale, g_scale = (0.0, 0.0) if result.vertex_velocity is None else \
+            self._scales(result.vertex_velocity)
         ratio = float(np.linalg.norm(result.force)) / scale if scale > 0.0 else 0.0
         cond = self._condition() if n_step % self.rollup_every == 0 else None
         g = self.g_step
         self.g_step = 0.0
-        self.health.step(n_step, n_step * self.cfg.dt, g, ratio, cond,
-                         float(result.circulation_scale))
+        self.health.step(n_step, n_step * self.cfg.dt, g, ratio, cond, g_scale)
         if result.vertex_velocity is not None:
             self.xd_prev = result.vertex_velocity
 
