@@ -8,8 +8,8 @@
 # is scenes/periodic_flight.yaml, found from it by `trim`, docs/periodic.md), and the paper
 # finds the flight unstable: with the butterfly's default load
 # model (the pressure jump along each panel's normal) it pitches up and over, from +20 deg to
-# about +113 deg over the first period and through a somersault in the second; with
-# `loads: kutta_joukowski` it pitches down to about -78 deg over the first.
+# about +104 deg over the first period and through a somersault in the second; with
+# `loads: kutta_joukowski` it pitches down to about -76 deg over the first.
 name: free_flight
 model: butterfly
 preset: parantica_sita

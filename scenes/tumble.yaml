@@ -1,7 +1,7 @@
 # The untrimmed free flight, the hardest regime this project flies: it pitches up and over,
 # and in its second period the trailing edge moves edge-first through the air at about 3 m/s
 # (the nascent row of the shed line would fold over the wing without the guard of
-# kernels/geometry.py's shed_line_loop). Its energy balance closes to 2e-5 of the gross work
+# kernels/geometry.py's shed_line_loop). Its energy balance closes to 1.4e-4 of the gross work
 # over the two periods (summary.json's energy; tests/test_wake.py flies it at T/200).
 # Free flight (section 3.2): the searched joint trajectories are not published; these are
 # reconstructions: beta peaking near 90 deg with its bottom near -60 deg (the same 57 %
@@ -13,8 +13,8 @@
 # is scenes/periodic_flight.yaml, found from scenes/free_flight.yaml by `trim`, docs/periodic.md), and the paper
 # finds the flight unstable: with the butterfly's default load
 # model (the pressure jump along each panel's normal) it pitches up and over, from +20 deg to
-# about +113 deg over the first period and through a somersault in the second; with
-# `loads: kutta_joukowski` it pitches down to about -78 deg over the first.
+# about +104 deg over the first period and through a somersault in the second; with
+# `loads: kutta_joukowski` it pitches down to about -76 deg over the first.
 name: tumble
 model: butterfly
 preset: parantica_sita
