@@ -167,6 +167,34 @@ def test_the_shed_line_sits_at_the_centroid_of_what_left_the_trailing_edge(free)
     assert checked > 10 and (not free or np.abs(u_te).max() > 0.05 * sc.speed)
 
 
+def test_a_trailing_edge_moving_edge_first_keeps_its_shed_line_off_the_wing():
+    """The flapping plate of test_aero, its grid moved edge-first: each vertex's velocity is
+    the mainstream plus 1.5 times it along the chord, so the air meets the trailing edge from
+    behind at half the mainstream. The shed line then keeps the travel's normal and spanwise
+    parts and loses the part along the last ring's chord (kernels/geometry.py): E - TE is
+    the travel (f dt + tau / 2)(U - v_TE) less its component along the chord, and lies
+    downstream of the trailing edge (or on it), never over the wing. Without the guard E
+    would land up to 0.28 of the last ring's chord upstream, over the wing."""
+    sc, vl, X_W = make(shed_every=4, free=False)
+    f = sc.shed_offset
+    for n in range(9):
+        X, Xd = sc.motion.place(X_W, n * sc.dt)
+        chord = X[:, -1, :] - X[:, 0, :]
+        chord /= np.linalg.norm(chord, axis=0)
+        Xd = Xd + 1.5 * sc.speed * chord[:, None, :]          # edge-first, at 1.5 U
+        res = vl.evaluate(X, Xd)
+        tau = 0.0 if n == 0 else ((n - 1) % 4) * sc.dt
+        ring = res.ring
+        e = ring[:, -1, :] - ring[:, -2, :]                    # the last ring's chord
+        travel = (f * sc.dt + 0.5 * tau) * (vl.v_inf[:, None] - Xd[:, -1, :])
+        along = np.einsum("kj,kj->j", travel, e)
+        assert np.all(along < 0.0)                             # the flow is reversed there
+        expect = ring[:, -1, :] + travel - along / np.einsum("kj,kj->j", e, e) * e
+        np.testing.assert_allclose(res.shed_line, expect, rtol=0, atol=1e-12)
+        assert np.all(np.einsum("kj,kj->j", res.shed_line - ring[:, -1, :], e) > -1e-12)
+        vl.advance(res)
+
+
 # ---------------------------------------------------------------- the tethered butterfly
 from taichi_flap import flight  # noqa: E402
 
