@@ -96,7 +96,7 @@ Measured on the rolled-up sheet (tools/bench_tree.py, symmetric, targets the ~n/
 for 2e3 to 1e5 segments; 4e-3 at theta = 0.5 and 5e-2 at 0.7 (the error grows about as
 theta^(p+1) times a large constant: the sheet's clusters, cut out of a lattice, carry
 degree-0 moments). The tree is 0.94 times as fast as the direct sum at 1e4 segments, 1.52
-times at 2e4, 3.19 at 5e4 and 5.53 at 1e5 (README, "Large wakes"). The result is deterministic
+times at 2e4, 3.19 at 5e4 and 5.53 at 1e5 (docs/performance.md, "Large wakes"). The result is deterministic
 (a fixed summation order at every target; inner nodes built in one thread).
 
 Device: the scratch is NumPy (zero-copy on the CPU backend, the project's); on a GPU backend

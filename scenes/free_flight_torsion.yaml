@@ -11,7 +11,7 @@
 # and the thorax's path departs from the rigid one by what that disturbance did. One
 # recorded period only: in the second this untrimmed flight somersaults, the lattice's
 # loads turn erratic (the rigid run's air power jumps a hundredfold from step
-# to step there) and the strongly coupled step refuses to converge on them (README).
+# to step there) and the strongly coupled step refuses to converge on them (docs/butterfly.md).
 # Free flight (section 3.2): the searched joint trajectories are not published; these are
 # reconstructions: beta peaking near 90 deg with its bottom near -60 deg (the same 57 %
 # downstroke), th_a from +60 to -60 deg out of phase with beta, feathering from -10 to +20 deg

@@ -1,4 +1,4 @@
-"""The cambered wing against thin-airfoil theory, measured (README "Validation", the camber
+"""The cambered wing against thin-airfoil theory, measured (docs/validation.md, the camber
 rows; the tests in tests/test_camber.py assert them):
 
     python tools/camber_validation.py

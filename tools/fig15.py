@@ -5,7 +5,7 @@
                           [--torsion scenes/periodic_flight_torsion.yaml]
                           [--periods 10] [-o runs/fig15] [--workers 2]
 
-Departure (README, "Periodic flight"): the first time the thorax pitch differs from the
+Departure (docs/butterfly.md, "Periodic flight"): the first time the thorax pitch differs from the
 orbit's by more than 30 deg, or its height from the orbit's by more than one wing length
 (y_tip, the wing's tip from the body axis), where the orbit is the rigid flight's first
 recorded period repeated with that period's drift. The periods flown before departure are

@@ -1,4 +1,4 @@
-"""The shed line under reversed trailing-edge flow, measured (README, docs/method.md "The free
+"""The shed line under reversed trailing-edge flow, measured (docs/converge.md, docs/method.md "The free
 wake"; tests/test_wake.py asserts the first row at 200 steps a period):
 
     python tools/shed_reversal.py [STEPS_PER_PERIOD] [SHED_PER_PERIOD ...]
