@@ -464,9 +464,8 @@ class VortexLattice:
             if status == 2:
                 raise NumericalError(self.steps, t, "singular influence matrix (a zero pivot)")
             return self._totals(small.gamma.copy(), small.force.copy(), small.moment.copy(),
-                                small.ring.copy(), small.shed_line.copy(), line_c2, t,
-                                *self._far_result(mode, small.far_out, small.far_next),
-                                Xd)
+                                small.ring.copy(), small.shed_line.copy(), line_c2, t, Xd,
+                                *self._far_result(mode, small.far_out, small.far_next))
         ring = np.empty((3, nc + 1, ns + 1))
         shed_line = np.empty((3, ns + 1))
         fp = np.empty((3, npan))
@@ -492,8 +491,8 @@ class VortexLattice:
                           self.cfg.rho, self.cfg.dt, self.load_model, self.pts, self.pts_d, self.normal,
                           self.area, self.seg_a, self.seg_b, self.seg_g, self.seg_c2, self.u,
                           fp, mp, self.parallel_self_sum)
-        return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t,
-                            *self._far_result(mode, far_out, far_next), Xd)
+        return self._totals(gamma, fp, mp, ring, shed_line, line_c2, t, Xd,
+                            *self._far_result(mode, far_out, far_next))
 
     def _far_plan(self) -> tuple[int, float, int, int, int]:
         """How the evaluation of the step after the last committed one sums the far wake
@@ -572,10 +571,11 @@ class VortexLattice:
         return (self.cfg.rho * area * (math.pi * v * v + 0.25 * math.pi * chord * a),
                 v * chord)
 
-    def _totals(self, gamma, fp, mp, ring, shed_line, line_c2, t, far_wake=None,
-                far_wake_next=None, xd=None) -> AeroLoads:
+    def _totals(self, gamma, fp, mp, ring, shed_line, line_c2, t, xd, far_wake,
+                far_wake_next) -> AeroLoads:
         """The evaluation's AeroLoads from its circulation and per-panel loads (the mirror
-        half added when symmetric); NumericalError on a non-finite result."""
+        half added when symmetric) and the grid's velocities xd; NumericalError on a
+        non-finite result."""
         force = fp.sum(axis=1)
         moment = mp.sum(axis=1)
         if self.sym:
@@ -589,7 +589,7 @@ class VortexLattice:
         # changes, which nothing reads back into the solution
         self.g_step = max(self.g_step, float(np.abs(gamma).max()))
         return AeroLoads(gamma, fp, mp, force, moment, ring, shed_line, line_c2, far_wake,
-                         far_wake_next, None if xd is None else xd.copy())
+                         far_wake_next, xd.copy())
 
     def advance(self, result: AeroLoads) -> None:
         """Commit an evaluated step: circulation history, shedding, roll-up, convection.

@@ -451,11 +451,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
             if not free[:3].any():
                 q_new[:3], qd_new[:3] = held_thorax(sc, t + dt)
         except NumericalError as exc:
-            # a health limit names its own step (a jump is judged a step late)
-            step, when = ((exc.step, exc.t) if isinstance(exc, HealthError)
-                          else (n - n_warm, t))
-            error = (f"step {step} (t = {when:.6g} s, counted from the start of the "
-                     f"recording): {exc.what}")
+            error = _failure(exc, n - n_warm, t)
             break
         if recording:
             table[n - n_warm] = record_row(sc, n - n_warm, t, record)
@@ -469,8 +465,7 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
                     health.check("energy", abs(rel) if rel is not None else 0.0,
                                  n_warm + done - 1, t + health.origin_t)
                 except NumericalError as exc:
-                    error = (f"step {exc.step} (t = {exc.t:.6g} s, counted from the start of "
-                             f"the recording): {exc.what}")
+                    error = _failure(exc, done - 1, t)
                     break
         q, qd = q_new, qd_new
         if progress is not None:
@@ -489,6 +484,14 @@ def run(sc: ButterflyScene, progress=None, coupling: str | None = None,
         out.summary["coupling_iterations"] = {"mean": float(np.mean(iterations)),
                                               "max": int(np.max(iterations))}
     return out
+
+
+def _failure(exc: NumericalError, step: int, t: float) -> str:
+    """The run's error message for a numerical failure at the loop's recorded step and time
+    (a health limit names its own: a jump is judged a step late)."""
+    if isinstance(exc, HealthError):
+        step, t = exc.step, exc.t
+    return f"step {step} (t = {t:.6g} s, counted from the start of the recording): {exc.what}"
 
 
 def rigid_feedforward(sc: ButterflyScene, strong: bool, monitor=None):
