@@ -333,6 +333,7 @@ class VortexLattice:
         # grid: the flat plate's), the committed vertex velocities
         self.health = health.Health()
         self.g_step = 0.0
+        self.g_scale = 0.0      # the motion's V c at the last check, m^2/s
         self.wing_size: tuple[float, float] | None = None
         self.xd_prev: np.ndarray | None = None
 
@@ -634,18 +635,21 @@ class VortexLattice:
 
     def _check_health(self, result: AeroLoads, n_step: int) -> None:
         """Give the health the step about to be committed: its evaluations' largest
-        |Gamma|, its load over the quasi-steady scale, and every rollup_every steps the
-        influence matrix's 1-norm condition number (the matrix of the last evaluation: the
-        committed one, which the loops commit before a corrector evaluates)."""
-        scale, g_scale = (0.0, 0.0) if result.vertex_velocity is None else \
-            self._scales(result.vertex_velocity)
-        ratio = float(np.linalg.norm(result.force)) / scale if scale > 0.0 else 0.0
-        cond = self._condition() if n_step % self.rollup_every == 0 else None
+        |Gamma| every step, and at every shedding its load over the quasi-steady scale and
+        the influence matrix's 1-norm condition number (the matrix of the last evaluation:
+        the committed one, which the loops commit before a corrector evaluates). The two
+        costlier checks (60 and 140 us inside a butterfly run) ride on the shedding's rate: a
+        folded nascent row or a wake through the wing stays for more than a shedding
+        interval, and a one-step spike shows in the circulation."""
+        ratio = cond = None
+        if n_step % self.cfg.shed_every == 0:
+            scale, self.g_scale = self._scales(result.vertex_velocity)
+            ratio = float(np.linalg.norm(result.force)) / scale if scale > 0.0 else 0.0
+            cond = self._condition()
         g = self.g_step
         self.g_step = 0.0
-        self.health.step(n_step, n_step * self.cfg.dt, g, ratio, cond, g_scale)
-        if result.vertex_velocity is not None:
-            self.xd_prev = result.vertex_velocity
+        self.health.step(n_step, n_step * self.cfg.dt, g, ratio, cond, self.g_scale)
+        self.xd_prev = result.vertex_velocity
 
     def _condition(self) -> float | None:
         """The 1-norm condition number of the last evaluation's influence matrix, estimated by
@@ -753,7 +757,7 @@ class VortexLattice:
         out = {k: getattr(self, k).copy() for k in self._STATE_ARRAYS}
         out.update({k: np.array(int(getattr(self, k))) for k in self._STATE_INTS})
         out.update(self.health.state())
-        out["g_step"] = np.array(self.g_step)
+        out["g_step"] = np.array([self.g_step, self.g_scale])
         if self.xd_prev is not None:
             out["xd_prev"] = self.xd_prev.copy()
         if self.wing_size is not None:
@@ -777,7 +781,7 @@ class VortexLattice:
             v = int(state[k])
             setattr(self, k, bool(v) if k == "moved_shed" else v)
         self.health.restore(state)
-        self.g_step = float(state["g_step"])
+        self.g_step, self.g_scale = (float(v) for v in state["g_step"])
         self.xd_prev = np.array(state["xd_prev"]) if "xd_prev" in state else None
         self.wing_size = tuple(float(v) for v in state["wing_size"]) \
             if "wing_size" in state else None

@@ -8,7 +8,8 @@ A finite blow-up (a wake passing through the wing, a step far too long for the m
 nascent row folded over the wing) gives finite numbers that pass every non-finite check, so
 four quantities are watched, each dimensionless:
 
-- ``load``: the resultant aerodynamic force of the wing over its quasi-steady scale
+- ``load`` (at every shedding): the resultant aerodynamic force of the wing over its
+  quasi-steady scale
   rho S (pi V^2 + (pi / 4) c a), V the largest speed of a wing vertex relative to the air far
   away, a its largest acceleration since the committed step (a start from rest: V / dt), S
   the wing's area and c its mean chord: the lift of the whole wing at 90 deg on thin-airfoil
@@ -21,8 +22,8 @@ four quantities are watched, each dimensionless:
   jump). The shipped scenes reach 1.12 (the untrimmed free
   flight at T/200; 1.01 elsewhere);
 - ``condition``: the 1-norm condition number of the influence matrix (LAPACK's estimate on
-  its LU factors) over its value at the run's first check, computed every ``rollup_every``
-  committed steps (about 30 us a check on the butterfly's 40 panels): rings that overlap (a nascent
+  its LU factors) over its value at the run's first check, computed at every shedding
+  (about 140 us a check inside a butterfly run): rings that overlap (a nascent
   row folded over the wing) make it grow by orders of magnitude (77 times in the tumble of
   scenes/tumble.yaml before the shed line was kept off the wing), a moving wing by at most
   1.3 times in the shipped scenes;
@@ -89,7 +90,7 @@ class Health:
         self.soft_value = {k: 0.0 for k in LIMITS}
         self.cond0 = 0.0               # the condition number at the first check
         self.g_run = 0.0               # the run's largest |Gamma|
-        self.g_last = np.zeros(2)      # the last two committed steps' largest |Gamma|
+        self.g_last = (0.0, 0.0)       # the last two committed steps' largest |Gamma|
         self.steps = 0                 # committed steps seen
 
     def check(self, name: str, value: float, step: int, t: float) -> None:
@@ -105,14 +106,15 @@ class Health:
         if value > lim.soft and self.soft_step[name] is None:
             self.soft_step[name], self.soft_value[name] = int(step), float(value)
 
-    def step(self, step: int, t: float, g_max: float, load_ratio: float,
+    def step(self, step: int, t: float, g_max: float, load_ratio: float | None,
              cond: float | None, g_scale: float = 0.0) -> None:
         """A committed step at time t (s): its largest |Gamma| over its evaluations (m^2/s),
-        its load over the quasi-steady scale, the influence matrix's condition number where
-        it was computed (None where not), and the motion's circulation scale V c (m^2/s),
-        of which JUMP_FLOOR is the least circulation a jump is judged against. The jump is
-        judged one step late, when both neighbours are known: that of step - 1."""
-        self.check("load", load_ratio, step, t)
+        its load over the quasi-steady scale and the influence matrix's condition number
+        where they were computed (None where not), and the motion's circulation scale V c
+        (m^2/s), of which JUMP_FLOOR is the least circulation a jump is judged against. The
+        jump is judged one step late, when both neighbours are known: that of step - 1."""
+        if load_ratio is not None:
+            self.check("load", load_ratio, step, t)
         if cond is not None:
             if self.cond0 == 0.0:
                 self.cond0 = float(cond)
@@ -123,7 +125,7 @@ class Health:
             around = max(prev, g_max, JUMP_FLOOR * max(self.g_run, g_scale))
             if around > 0.0:
                 self.check("circulation_jump", mid / around, step - 1, t)
-        self.g_last = np.array([self.g_last[1], g_max])
+        self.g_last = (self.g_last[1], g_max)
         self.steps += 1
 
     def summary(self) -> dict:
@@ -155,5 +157,5 @@ class Health:
             setattr(self, name, {k: cast(v) for k, v in zip(keys, values)})
         s = np.asarray(state["health.scalars"])
         self.cond0, self.g_run = float(s[0]), float(s[1])
-        self.g_last = np.array(s[2:4], float)
+        self.g_last = (float(s[2]), float(s[3]))
         self.steps = int(s[4])
