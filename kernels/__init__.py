@@ -1,10 +1,12 @@
 """Taichi kernels of the vortex-lattice engine, installed as ``taichi_flap.kernels``.
 
 These modules hold Taichi kernels and functions only: no YAML, no files, no plotting, no
-``ti.init`` (that is ``taichi_flap.runtime``). Arrays are ndarray arguments, NumPy arrays
+``ti.init`` (that is ``taichi_flap.core.runtime``). Arrays are ndarray arguments, NumPy arrays
 or Taichi-owned ndarrays alike (the solver keeps its scratch in the latter), laid out
 component-major: a set of n points is a (3, n) float64 array, so that each component is
 contiguous and the inner loops vectorise.
+
+The bottom of the house: imports Taichi and its own modules, nothing else of taichi_flap.
 """
 import taichi as ti
 

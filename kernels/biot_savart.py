@@ -32,7 +32,7 @@ Symmetry plane y = 0: the image of a segment (a, b, G) is (Ma, Mb, -G) with M = 
 its velocity at p equals M v(Mp) of the segment itself, so the image costs a second point,
 not a second segment load.
 
-Mixed precision (a wake's roll-up, taichi_flap/aero.py): the segments and the targets are
+Mixed precision (a wake's roll-up, taichi_flap/engine/lattice.py): the segments and the targets are
 copied to float32, x and z measured from the targets' bounding-box centre (y stays absolute:
 the mirror plane is y = 0), each evaluation is done in float32, and the sum is float32 over
 blocks of MIXED_BLOCK segments, float64 over the blocks. On the CPU it runs at twice the

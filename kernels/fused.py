@@ -102,7 +102,7 @@ def _before_loops(X: ti.template(), Xd: ti.template(), s_frac: ti.template(),
         reduce_chunks(n_all, c_next, partial, far_next, t_near + t_far)
     assemble_loop(nc, ns, W, A)
     # the far rows' velocity: just summed, or extrapolated from the last two sums (the
-    # multi-rate wake sum of taichi_flap/aero.py)
+    # multi-rate wake sum of taichi_flap/engine/lattice.py)
     ti.loop_config(serialize=settings.SERIAL_LIGHT)  # light (kernels/settings.py)
     for i in range(n_all):
         for k in ti.static(range(3)):
@@ -147,7 +147,7 @@ def before_solve(
     0 the newest), summed here, plus that of its far rows [n_near, n_rows): with far_mode
     1 or 2 summed here as well and written to far_out (3, npan + nmid), with far_mode 0
     extrapolated from the two last sums far_cur, far_prev as far_cur + far_w (far_cur -
-    far_prev) (the multi-rate sum of taichi_flap/aero.py). far_mode 2 also writes the
+    far_prev) (the multi-rate sum of taichi_flap/engine/lattice.py). far_mode 2 also writes the
     velocity of rows [next0, next1) to far_next (the far rows after the next shedding). The
     segment table then holds the wing block, the near rows, the far rows, the next ones.
     """

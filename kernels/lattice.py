@@ -25,7 +25,7 @@ shed line, wake lines): a spanwise segment takes its line's; a chordwise one of 
 mean of its two lines' (kernels/biot_savart.py). The trailing-edge line nc belongs to both:
 its spanwise segment carries nothing (the Kutta condition), so its core is that of newly shed
 vorticity, which the nascent row's legs share with the rows they become. The wake's cores
-grow with its age (taichi_flap/aero.py).
+grow with its age (taichi_flap/engine/lattice.py).
 """
 import taichi as ti
 

@@ -7,6 +7,10 @@ images in y = 0 when symmetric != 0), to a tolerance set by the opening angle th
 kernels know nothing of scenes or files; the tree's scratch lives in a :class:`SegmentTree`.
 Units SI: lengths m, circulations m^2/s, cores squared m^2, velocities m/s.
 
+Size: one algorithm in one module: the build, the multipole tables and the walk are Taichi
+functions compiled together against the same compile-time tables (``tables``, ``depth_for``),
+and the derivation below (about a sixth of the lines) is what a reader needs beside them.
+
 Tree
 ----
 A balanced binary tree over the segments sorted by the Morton code of their midpoints (21

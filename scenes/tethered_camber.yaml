@@ -1,5 +1,5 @@
 # The tethered butterfly of scenes/tethered.yaml (section 2.5) with the paper's time-varying
-# camber wing (section 4.2): the two-plane airfoil of Fig. 11 (taichi_flap/camber.py).
+# camber wing (section 4.2): the two-plane airfoil of Fig. 11 (taichi_flap/engine/camber.py).
 # What is reconstructed, and what is not:
 # - The shapes the paper measured (Figs. 9-10, reconstructed from video by fitting the two
 #   planes at each instant) are not published, nor the experiment's kinematics (Fig. 12 is

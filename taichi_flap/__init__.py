@@ -3,10 +3,14 @@
 ``taichi_flap.run(scene_or_path, overrides=None, outdir=None)`` runs a scene and returns a
 ``taichi_flap.Result`` (see taichi_flap/api.py); both are loaded on first use, so that
 ``import taichi_flap`` does not start Taichi.
+
+The packages, bottom to top (docs/architecture.md; tests/test_architecture.py keeps every
+import running down them): kernels (Taichi), core, files, engine, butterfly, scene, viz, the
+api, studies, cli. No module inside imports this one.
 """
 import os as _os
 
-__version__ = "0.1.0"
+from .core.version import __version__  # noqa: E402,F401
 
 # Taichi quiet by default (no banner on import, warnings only; a user's own setting wins), set
 # here so that it holds whichever module imports Taichi first (runtime.py states the same)

@@ -11,7 +11,7 @@ before anything is computed; a numerical failure does not raise: the run stops,
 ``Result.error`` names the step, and what was computed is in the result (and written).
 
 With an ``outdir`` the results are streamed there as they are computed and checkpointed
-(taichi_flap/run_folder.py); ``stop`` ends a run at the end of a step with what it has, and
+(taichi_flap/files/run_folder.py); ``stop`` ends a run at the end of a step with what it has, and
 ``resume=True`` continues a stopped or killed run from its checkpoint, bitwise as if it had
 not stopped (same scene, same backend).
 """
@@ -24,8 +24,9 @@ from typing import Any, Callable
 import numpy as np
 
 from . import scene as scene_mod
-from . import scene_file
-from .run_folder import OutputError
+from .engine.config import WingScene
+from .files.run_folder import OutputError
+from .scene import scene_file
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,7 +68,7 @@ def load(scene_or_path, overrides: dict | None = None):
 def _as_written(sc) -> str | None:
     """The text of the scene's file as the user wrote it (None for a scene from a mapping,
     or a file that is gone or no longer readable)."""
-    from .errors import SceneError
+    from .core.errors import SceneError
 
     if sc.file.startswith("<"):
         return None
@@ -83,9 +84,9 @@ def _recorder(sc, out, taken=()):
     opts = sc.output
     if out is None or opts is None or not opts.snapshot_times:
         return None
-    from . import snapshots
+    from .files import snapshots
 
-    if isinstance(sc, scene_mod.WingScene):
+    if isinstance(sc, WingScene):
         n_rec, model = sc.steps, "wing"
     else:
         n_rec, model = sc.periods * sc.steps_per_period + 1, "butterfly"
@@ -94,7 +95,7 @@ def _recorder(sc, out, taken=()):
 
 
 def _digest(sc) -> str:
-    from .studies.runner import scene_digest
+    from .files.run_folder import scene_digest
 
     return scene_digest(sc.raw)
 
@@ -124,10 +125,12 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     checkpoint_every: seconds between checkpoints (default monitor.CHECKPOINT_SECONDS; 0: only
     when stopped).
 
-    The first run initialises Taichi for the process (taichi_flap/runtime.py) and holds the
+    The first run initialises Taichi for the process (taichi_flap/core/runtime.py) and holds the
     BLAS behind NumPy to one thread from then on, for the caller's own NumPy too.
     """
-    from . import __version__, monitor as monitor_mod, run_folder
+    from .core.version import __version__
+    from .core import monitor as monitor_mod
+    from .files import run_folder
 
     sc = load(scene_or_path, overrides)
     out = Path(outdir) if outdir is not None else None
@@ -147,25 +150,25 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
             raise OutputError(f"{out}: its checkpoint is of another scene than "
                               f"{str(sc.file)[:80]} (resume with the scene and overrides it "
                               "ran with: its scene.resolved.yaml)")
-    from . import runtime
+    from .core import runtime
 
     requested = arch or sc.arch
     used = runtime.ensure(requested, quiet=quiet)
     if ckpt is not None and str(ckpt["backend"]) != used:
         raise OutputError(f"{out}: its checkpoint was computed on {ckpt['backend']}, this "
                           f"process runs on {used}: resume it on the same backend")
-    wing_model = isinstance(sc, scene_mod.WingScene)
+    wing_model = isinstance(sc, WingScene)
     if wing_model:
-        from . import simulate as loop
+        from .engine import simulate as loop
 
         columns = tuple(loop.COLUMNS)
         units = loop.units(sc)
         period_steps = (int(round(sc.motion.period / sc.dt)) if sc.motion.periodic else None)
     else:
-        from . import flight as loop
+        from .butterfly import flight as loop, records
 
-        columns = loop.columns(sc)
-        units = {c: loop.UNITS[c] for c in columns}
+        columns = records.columns(sc)
+        units = {c: records.UNITS[c] for c in columns}
         period_steps = sc.steps_per_period
     # what ran, not only what was asked: a GPU request falls back to the CPU where there is
     # none, and a process keeps the backend of its first run
@@ -207,13 +210,13 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
             if not interrupted:
                 stream.drop_checkpoint()
             if not wing_model and r.table.shape[0] > 1 and not interrupted:
-                from . import plots
+                from .viz import plots
 
                 plots.write_flight_figures(out, r)
             if recorder is not None and recorder.error is not None:
                 raise recorder.error
             if recorder is not None and recorder.taken and not interrupted:
-                from . import pictures
+                from .viz import pictures
 
                 pictures.after_run(out, sc.output)
             figures = [out / f for f in folder.write_manifest(not interrupted, sc.name)

@@ -3,7 +3,9 @@ from pathlib import Path
 
 import pytest
 
-from taichi_flap import runtime, scene, simulate
+from taichi_flap import scene
+from taichi_flap.core import runtime
+from taichi_flap.engine import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "scenes"

@@ -1,12 +1,15 @@
-"""The solver state (taichi_flap/aero.py): boundary condition, Kelvin's theorem, symmetry,
+"""The solver state (taichi_flap/engine/lattice.py): boundary condition, Kelvin's theorem, symmetry,
 the evaluate/advance contract, wake capacity and numerical failures."""
 import dataclasses
 
 import numpy as np
 import pytest
 
-from taichi_flap import aero, scene, simulate, wing
-from taichi_flap.errors import NumericalError
+from taichi_flap import scene
+from taichi_flap.core.errors import NumericalError
+from taichi_flap.engine import simulate, wing
+from taichi_flap.engine.config import AeroConfig
+from taichi_flap.engine.lattice import VortexLattice
 
 BASE = {
     "name": "t", "model": "wing", "fluid": {"density": 1.2, "speed": 2.0},
@@ -232,9 +235,9 @@ def test_one_launch_evaluation_equals_the_two_launches_around_lapack():
 
 
 def test_grid_of_the_wrong_shape_is_rejected():
-    cfg = aero.AeroConfig(nc=2, ns=3, rho=1.0, v_inf=(1.0, 0.0, 0.0), dt=0.1, core_radius=0.01,
+    cfg = AeroConfig(nc=2, ns=3, rho=1.0, v_inf=(1.0, 0.0, 0.0), dt=0.1, core_radius=0.01,
                           wake_rows=10)
-    vl = aero.VortexLattice(cfg)
+    vl = VortexLattice(cfg)
     X, _ = wing.mesh(wing.rectangle(2.0, 1.0), 3, 3)
     with pytest.raises(ValueError, match="vertex grid"):
         vl.evaluate(X, np.zeros_like(X))
@@ -255,8 +258,8 @@ def test_far_field_of_the_wing_decays():
 
 def multi_rate(vl, far_every, near_rows=1):
     """A fresh lattice of vl's configuration whose far wake is summed every far_every steps
-    (the multi-rate sum of taichi_flap/aero.py)."""
-    return aero.VortexLattice(dataclasses.replace(vl.cfg, far_every=far_every,
+    (the multi-rate sum of taichi_flap/engine/lattice.py)."""
+    return VortexLattice(dataclasses.replace(vl.cfg, far_every=far_every,
                                                   near_rows=near_rows))
 
 

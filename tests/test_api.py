@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from taichi_flap import api, cli, runtime
-from taichi_flap.errors import SceneError
+from taichi_flap import api, cli
+from taichi_flap.core import runtime
+from taichi_flap.core.errors import SceneError
 
 SCENE = {
     "name": "api-test", "model": "wing", "fluid": {"density": 1.0, "speed": 1.0},
@@ -82,7 +83,8 @@ def test_thread_count_comes_from_the_environment(monkeypatch, capsys, value, exp
 def test_the_summary_records_the_backend_used_not_only_the_one_asked_for():
     """A process keeps the backend of its first run (Taichi initialises once): asking for a
     GPU afterwards runs on that backend, and the summary says which ran."""
-    from taichi_flap import api, runtime
+    from taichi_flap import api
+    from taichi_flap.core import runtime
 
     first = api.run("scenes/validation/steady_ar4.yaml", {"time": {"duration": 0.25}})
     used = runtime.backend()

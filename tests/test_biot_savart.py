@@ -6,7 +6,7 @@ double one."""
 import numpy as np
 import pytest
 
-from taichi_flap import runtime
+from taichi_flap.core import runtime
 
 runtime.ensure()
 

@@ -1,5 +1,5 @@
-"""The preset parantica_sita (taichi_flap/butterfly.py) against its own definition: Table 1 of
-Senda et al. and the shapes stated in butterfly.py's docstring, with every mass, centre of
+"""The preset parantica_sita (taichi_flap/butterfly/preset.py) against its own definition: Table 1 of
+Senda et al. and the shapes stated in butterfly/preset.py's docstring, with every mass, centre of
 mass and inertia derived here from those shapes by closed forms, not read back from the code.
 
 Sizes (Table 1): thorax 2 l_Bt = 15 mm long, 2 w_Bt = 8 mm wide; abdomen 2 l_Ba = 20 mm
@@ -15,7 +15,7 @@ leading edge at the origin).
 import numpy as np
 import pytest
 
-from taichi_flap import butterfly
+from taichi_flap.butterfly import preset as butterfly
 
 MM = 1e-3
 # Table 1

@@ -1,4 +1,4 @@
-"""Cambered and deforming wings (taichi_flap/camber.py, kernels/geometry.py): the camber lines,
+"""Cambered and deforming wings (taichi_flap/engine/camber.py, kernels/geometry.py): the camber lines,
 the thin-airfoil limit, chordwise convergence, the deformation pathway against rigid heave and
 pitch, the quasi-steady limit, the butterfly's flat limit and bad camber blocks."""
 import math
@@ -6,9 +6,11 @@ import math
 import numpy as np
 import pytest
 import yaml
-from taichi_flap import camber, cli, flight, scene, simulate, wing
+from taichi_flap import cli, scene
+from taichi_flap.butterfly import flight
+from taichi_flap.engine import camber, simulate, wing
+from taichi_flap.engine.trajectory import Fourier
 from taichi_flap.studies import thin_airfoil
-from taichi_flap.trajectory import Fourier
 
 C = camber.constant
 
@@ -79,7 +81,7 @@ def test_two_plane_airfoil_is_flat_when_the_planes_coincide_and_tangent_to_them(
 def test_sampled_rates_and_slopes_are_the_derivatives(cam):
     """The samples' dz/dt, dz/dx and dz/dy (complex step) equal central differences of the
     heights, at every kernel point of a swept, tapered butterfly planform."""
-    from taichi_flap import butterfly
+    from taichi_flap.butterfly import preset as butterfly
 
     pf = butterfly.planform()
     X, frac = wing.mesh(pf, 4, 10)
@@ -360,7 +362,7 @@ def test_shipped_camber_scene_follows_the_papers_description_by_phase():
     (its coefficients to the 3 decimals written), the flat scene's in all else; convex upward
     through the downstroke (top at t = 0 to the reversal at 0.055 s, where beta is lowest),
     flat at the reversal and the top, convex downward in the upstroke."""
-    from taichi_flap import butterfly
+    from taichi_flap.butterfly import preset as butterfly
 
     sc = scene.load("scenes/tethered_camber.yaml")
     flat = scene.load("scenes/tethered.yaml")

@@ -1,4 +1,4 @@
-"""The command line (taichi_flap/cli.py): outputs, bad input (exit 2, one line naming file and
+"""The command line (taichi_flap/cli/__init__.py): outputs, bad input (exit 2, one line naming file and
 key), numerical failure (exit 1 naming the step, partial results written)."""
 import json
 import subprocess
@@ -145,16 +145,16 @@ def test_numerical_failure_names_the_step_and_keeps_what_was_computed(tmp_path, 
                                                                       monkeypatch):
     """A non-finite circulation at step 5 stops the run with exit 1 and a message naming step
     5; the 5 steps before it are in timeseries.csv and summary.json records the error."""
-    import taichi_flap.aero as aero_mod
+    from taichi_flap.engine import evaluation
 
-    real_totals = aero_mod.VortexLattice._totals
+    real_totals = evaluation.totals
     calls = {"n": 0}
 
     def failing_totals(self, gamma, *rest):      # the solved circulation of the 6th step
         calls["n"] += 1
         return real_totals(self, gamma * np.nan if calls["n"] == 6 else gamma, *rest)
 
-    monkeypatch.setattr(aero_mod.VortexLattice, "_totals", failing_totals)
+    monkeypatch.setattr(evaluation, "totals", failing_totals)
     out = tmp_path / "out"
     assert cli.main(["run", str(write(tmp_path, GOOD)), "-o", str(out), "--quiet"]) == 1
     err = capsys.readouterr().err

@@ -11,7 +11,7 @@ import pytest
 from conftest import SCENES
 from taichi_flap import cli
 from taichi_flap.studies import converge as cv
-from taichi_flap.studies import study
+from taichi_flap.studies import study_plan
 
 AR4 = str(SCENES / "validation" / "steady_ar4.yaml")
 PHI0, C = 3.0, 0.01
@@ -131,14 +131,14 @@ def test_refinement_h_per_kind_of_key():
 
 def test_metric_paths_index_lists_and_report_missing_keys():
     s = {"final": {"CL": 0.3}, "period_states": [{"z": 0.0}, {"z": -0.01}], "flag": True}
-    assert study.metric_value(s, "final.CL") == 0.3
-    assert study.metric_value(s, "period_states.1.z") == -0.01
-    assert study.metric_value(s, "period_states.-1.z") == -0.01
+    assert study_plan.metric_value(s, "final.CL") == 0.3
+    assert study_plan.metric_value(s, "period_states.1.z") == -0.01
+    assert study_plan.metric_value(s, "period_states.-1.z") == -0.01
     for missing in ("final.CD", "period_states.5.z", "final.CL.x"):
         with pytest.raises(KeyError):
-            study.metric_value(s, missing)
+            study_plan.metric_value(s, missing)
     with pytest.raises(TypeError):
-        study.metric_value(s, "flag")
+        study_plan.metric_value(s, "flag")
 
 
 # ---- the command line ----------------------------------------------------------------------
@@ -234,7 +234,7 @@ def test_a_changed_level_runs_again(spanwise_study):
     from taichi_flap.studies import runner
 
     _, out = spanwise_study
-    lv = study.plan(AR4, ["wing.panels.spanwise=4,8,16"], None, out).levels[0]
+    lv = study_plan.plan(AR4, ["wing.panels.spanwise=4,8,16"], None, out).levels[0]
     assert runner.finished(lv) is not None
     other = dataclasses.replace(lv, overrides={"wing": {"panels": {"spanwise": 5}}})
     assert runner.finished(other) is None
@@ -252,14 +252,14 @@ def test_a_failed_level_exits_1_and_is_left_out_of_the_study(tmp_path, capsys, m
     """A numerical failure in the finest level (its circulation made NaN): exit 1, the other
     levels are reported, the failure is named in the JSON and on stderr, and the level runs
     again next time (its summary records the error)."""
-    import taichi_flap.aero as aero_mod
+    from taichi_flap.engine import evaluation
 
-    real_totals = aero_mod.VortexLattice._totals
+    real_totals = evaluation.totals
 
     def failing_totals(self, gamma, *rest):      # the solved circulation, finest level only
         return real_totals(self, gamma * np.nan if gamma.size == 4 * 16 else gamma, *rest)
 
-    monkeypatch.setattr(aero_mod.VortexLattice, "_totals", failing_totals)
+    monkeypatch.setattr(evaluation, "totals", failing_totals)
     out = tmp_path / "fail"
     argv = ["converge", AR4, "--vary", "wing.panels.spanwise=4,8,16", "--workers", "1",
             "--metric", "steady.CL_alpha_per_rad", "-o", str(out), "--quiet"]
@@ -272,7 +272,7 @@ def test_a_failed_level_exits_1_and_is_left_out_of_the_study(tmp_path, capsys, m
     a = doc["metrics"]["steady.CL_alpha_per_rad"]
     assert a["levels_used"] == 2 and a["values"][2] is None
     from taichi_flap.studies import runner
-    lv = study.plan(AR4, ["wing.panels.spanwise=4,8,16"], None, out).levels
+    lv = study_plan.plan(AR4, ["wing.panels.spanwise=4,8,16"], None, out).levels
     assert runner.finished(lv[0]) and runner.finished(lv[1]) and not runner.finished(lv[2])
 
 
@@ -313,7 +313,7 @@ def test_a_study_file_plans_its_levels_and_a_malformed_one_names_its_key(tmp_pat
     f = tmp_path / "spanwise.yaml"
     f.write_text(f"study:\n  scene: {AR4}\n  set: {{time: {{dt: 0.5}}}}\n"
                  "  vary: {wing.panels.spanwise: [16, 4, 8]}\n  metrics: [final.CL]\n")
-    p = study.plan_file(f)
+    p = study_plan.plan_file(f)
     assert [lv.scene.ns for lv in p.levels] == [4, 8, 16]
     assert all(lv.scene.dt == 0.5 for lv in p.levels)
     assert p.metrics == ["final.CL"] and p.outdir.parts[-2:] == ("convergence", "spanwise")
@@ -324,7 +324,7 @@ def test_a_study_file_plans_its_levels_and_a_malformed_one_names_its_key(tmp_pat
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "study.metric" in err[0] and str(bad) in err[0]
     for shipped in sorted((SCENES / "convergence").glob("*.yaml")):
-        assert len(study.plan_file(shipped).levels) >= 3, shipped
+        assert len(study_plan.plan_file(shipped).levels) >= 3, shipped
 
 
 def test_a_level_past_a_hard_health_limit_is_a_failed_point(tmp_path, capsys):

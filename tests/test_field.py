@@ -6,8 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from taichi_flap import api, cli, field, pictures, snapshots
-from taichi_flap.output_options import FieldSpec
+from taichi_flap import api, cli
+from taichi_flap.files import snapshots
+from taichi_flap.files.output_options import FieldSpec
+from taichi_flap.viz import field, pictures
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -196,7 +198,7 @@ def test_the_field_command_takes_the_papers_depth(run_dir, tmp_path, capsys):
 
 
 def test_an_arrow_points_from_its_lattice_point_to_its_tip():
-    from taichi_flap.field_figure import arrows
+    from taichi_flap.viz.field_figure import arrows
 
     p = arrows(np.array([1.0]), np.array([2.0]), np.array([0.3]), np.array([-0.4]))
     v = p.vertices

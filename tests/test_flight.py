@@ -1,4 +1,4 @@
-"""The butterfly runs (taichi_flap/flight.py, butterfly.py, trajectory.py): the shipped scenes
+"""The butterfly runs (taichi_flap/butterfly/flight.py, butterfly/preset.py, engine/trajectory.py): the shipped scenes
 end to end (shortened in time, same physics), the sensor without air, the preset's numbers
 and scene errors."""
 import json
@@ -9,7 +9,9 @@ import pytest
 import yaml
 
 from conftest import SCENES
-from taichi_flap import butterfly, cli, flight, scene, trajectory
+from taichi_flap import cli, scene
+from taichi_flap.butterfly import preset as butterfly, config, coupled, records, flight
+from taichi_flap.engine import trajectory
 
 SHORT = {"time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1}}
 
@@ -146,13 +148,13 @@ def test_tethered_aerodynamic_readings_are_the_engines_loads_on_both_wings():
     along -x), M_aero = the head-up moment about the thorax centre, -M_y; and the engine
     driven directly with the same wing motion (evaluate, then commit, each step) gives the
     same loads, step by step."""
-    from taichi_flap import multibody as mb
+    from taichi_flap.butterfly import multibody as mb
     sc = scene.load(SCENES / "tethered.yaml",
                     {"time": {"steps_per_period": 40, "periods": 1, "warmup_periods": 0},
                      "wake": {"shed_per_period": 20}})
     run = flight.run(sc)
     idx = {c: i for i, c in enumerate(run.columns)}
-    cp = flight.Coupled(sc)
+    cp = coupled.Coupled(sc)
     for n in range(run.table.shape[0]):
         t = n * sc.dt
         q = np.zeros(mb.NQ)
@@ -171,7 +173,7 @@ def test_free_flight_starts_from_the_scenes_thorax_state_without_warm_up():
                     {"time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0},
                      "wake": {"shed_per_period": 20}})
     row = flight.run(sc).table[0]
-    cols = {c: i for i, c in enumerate(flight.COLUMNS_COMMON)}
+    cols = {c: i for i, c in enumerate(records.COLUMNS_COMMON)}
     assert row[cols["th_t"]] == pytest.approx(math.radians(20.0))
     assert row[cols["xd"]] == pytest.approx(1.0)
 
@@ -179,7 +181,7 @@ def test_free_flight_starts_from_the_scenes_thorax_state_without_warm_up():
 def test_dimensionless_numbers_follow_section_2_6():
     """C_beta = 40 deg (beta from 60 to -20 deg), f = 1/0.096 s, y_tip = 0.049 m, U = 1.54 m/s,
     nu = 1.5e-5: mean tip speed 4 C_beta f y_tip, Re, St and Fr as the paper defines them."""
-    d = flight.dimensionless(scene.load(SCENES / "tethered.yaml"))
+    d = records.dimensionless(scene.load(SCENES / "tethered.yaml"))
     cb, f, y = math.radians(40.0), 1 / 0.096, 0.049
     assert d["C_beta_deg"] == pytest.approx(40.0, abs=0.05)
     assert d["mean_tip_speed"] == pytest.approx(4 * cb * f * y, rel=2e-3)
@@ -193,7 +195,7 @@ def test_free_flight_in_vacuum_puts_the_centre_of_mass_on_a_parabola():
     butterfly follows the ballistic parabola of its initial momentum (the joints are internal
     forces), to the integrator's second order: within 1e-5 m after one period of 200 steps
     (measured 6e-7 m)."""
-    from taichi_flap import multibody as mb
+    from taichi_flap.butterfly import multibody as mb
     sc = scene.load(SCENES / "free_flight.yaml",
                     {"fluid": {"density": 0.0},
                      "time": {"steps_per_period": 200, "periods": 1, "warmup_periods": 0}})
@@ -206,7 +208,7 @@ def test_free_flight_in_vacuum_puts_the_centre_of_mass_on_a_parabola():
 
     def qd_of(r, t):
         qd = np.array([r[cols["xd"]], r[cols["zd"]], r[cols["th_t_d"]], 0, 0, 0, 0.0])
-        for k, name in enumerate(flight.JOINTS):
+        for k, name in enumerate(config.JOINTS):
             qd[3 + k] = sc.joints[name](t)[1]
         return qd
 

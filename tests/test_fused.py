@@ -4,7 +4,7 @@ singular or non-finite system."""
 import numpy as np
 import taichi as ti
 
-from taichi_flap import runtime
+from taichi_flap.core import runtime
 
 runtime.ensure()
 

@@ -5,7 +5,8 @@ map for linear (rigid-body) velocity fields."""
 import numpy as np
 import pytest
 
-from taichi_flap import runtime, wing
+from taichi_flap.core import runtime
+from taichi_flap.engine import wing
 
 runtime.ensure()
 
@@ -197,8 +198,9 @@ def test_camber_puts_rings_collocation_points_and_normals_on_the_moving_surface(
     is the placed surface normal (-z_x, -z_y, 1) and each area the flat one times the metric.
     mirror: the butterfly's wing frame, whose chord runs along -x (the kernel's flat normal is
     then -z_P, and the sampler's sign -1 says so)."""
-    from taichi_flap import butterfly, camber
-    from taichi_flap.trajectory import Fourier
+    from taichi_flap.butterfly import preset as butterfly
+    from taichi_flap.engine import camber
+    from taichi_flap.engine.trajectory import Fourier
 
     pf = butterfly.planform()
     nc, ns = 4, 6

@@ -1,4 +1,4 @@
-"""The run's health (taichi_flap/health.py): a run whose numbers are broken but finite says so,
+"""The run's health (taichi_flap/core/health.py): a run whose numbers are broken but finite says so,
 softly (it finishes, one warning line, summary.json's health) or hard (it stops at the step,
 exit 1 with one line, what was computed written)."""
 import json
@@ -6,8 +6,10 @@ import json
 import numpy as np
 import pytest
 
-from taichi_flap import cli, health, scene, simulate
-from taichi_flap.errors import NumericalError
+from taichi_flap import cli, scene
+from taichi_flap.core import health
+from taichi_flap.core.errors import NumericalError
+from taichi_flap.engine import simulate
 
 # a valid heave scene that no resolution can carry: 2 chords of heave at k = 50 (a vertical
 # speed of 200 times the mainstream), 6 steps a period, a wake core of 1e-9 chords. Before

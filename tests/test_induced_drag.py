@@ -38,7 +38,8 @@ import math
 import numpy as np
 import pytest
 
-from taichi_flap import scene, simulate, wing
+from taichi_flap import scene
+from taichi_flap.engine import simulate, wing
 from taichi_flap.studies import converge
 
 

@@ -1,11 +1,11 @@
-"""Prescribed wing motions (taichi_flap/kinematics.py): velocities are the time derivatives
+"""Prescribed wing motions (taichi_flap/engine/kinematics.py): velocities are the time derivatives
 of the positions, and the angles move the wing the way their signs say."""
 import math
 
 import numpy as np
 import pytest
 
-from taichi_flap import kinematics, wing
+from taichi_flap.engine import kinematics, wing
 
 MOTIONS = [
     kinematics.WingMotion("steady", alpha=0.1),

@@ -4,7 +4,7 @@ evaluated ring by ring, each ring closed, and the segment count must match what 
 import numpy as np
 import pytest
 
-from taichi_flap import runtime
+from taichi_flap.core import runtime
 
 runtime.ensure()
 

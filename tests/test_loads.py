@@ -26,7 +26,8 @@ import math
 import numpy as np
 import pytest
 
-from taichi_flap import scene, simulate
+from taichi_flap import scene
+from taichi_flap.engine import simulate
 
 ALPHA_DEG = 5.0
 
@@ -351,6 +352,6 @@ def test_suction_analogy_turns_the_kutta_joukowski_suction_onto_the_normal(stead
     assert np.max(np.linalg.norm(np.cross(F.T, n.T), axis=1)) < 1e-14 * np.abs(F).max()
 
 
-def test_the_load_models_named_by_the_scene_are_the_engines():
-    from taichi_flap import aero
-    assert scene.LOAD_MODELS == tuple(aero.LOAD_MODELS)
+def test_the_load_models_named_by_a_scene_are_the_kernels():
+    from taichi_flap.engine import config, lattice
+    assert config.LOAD_MODELS == tuple(lattice.LOAD_MODELS)

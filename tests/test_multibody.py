@@ -1,10 +1,10 @@
-"""The multibody model (taichi_flap/multibody.py) against an independent derivation from
+"""The multibody model (taichi_flap/butterfly/multibody.py) against an independent derivation from
 positions and energy, conservation laws and closed forms."""
 import numpy as np
 import pytest
 
-from taichi_flap import integrate
-from taichi_flap import multibody as mb
+from taichi_flap.butterfly import integrate
+from taichi_flap.butterfly import multibody as mb
 
 
 def model(seed=0, g=9.80665):
@@ -261,7 +261,7 @@ def test_generalised_force_equals_virtual_work_of_the_loads():
 
 # ---- the frame conventions of the module docstring, as point positions (the butterfly preset)
 def _preset():
-    from taichi_flap import butterfly
+    from taichi_flap.butterfly import preset as butterfly
     return butterfly.parantica_sita()
 
 

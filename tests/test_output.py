@@ -1,9 +1,9 @@
-"""Output writers (taichi_flap/output.py): whole files or nothing."""
+"""Output writers (taichi_flap/core/output.py): whole files or nothing."""
 import os
 
 import pytest
 
-from taichi_flap import output
+from taichi_flap.core import output
 
 
 def test_atomic_write_replaces_the_whole_file(tmp_path):

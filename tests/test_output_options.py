@@ -2,7 +2,7 @@
 import pytest
 
 from taichi_flap import scene
-from taichi_flap.errors import SceneError
+from taichi_flap.core.errors import SceneError
 
 T = 0.096          # scenes/tethered.yaml: one recorded period
 

@@ -1,5 +1,5 @@
 """The butterfly's periodic flight (taichi_flap/studies/periodic.py, the warm-up path of
-taichi_flap/trajectory.py and taichi_flap/flight.py): the path's fit, the held and the
+taichi_flap/engine/trajectory.py and taichi_flap/butterfly/flight.py): the path's fit, the held and the
 released thorax, the release of a perturbed state without an impulse, eq. (6)'s energy
 term against the energy balance, the search block's errors, the search's parallel and
 serial evaluations, and the shipped periodic scene."""
@@ -11,8 +11,11 @@ import pytest
 import yaml
 
 from conftest import SCENES
-from taichi_flap import cli, flight, scene, trajectory
-from taichi_flap.studies import periodic, runner, trim
+from taichi_flap import cli, scene
+from taichi_flap.butterfly import records, flight
+from taichi_flap.engine import trajectory
+from taichi_flap.scene import search_block
+from taichi_flap.studies import period_map, runner, trim
 
 FREE = SCENES / "free_flight.yaml"
 PERIODIC = SCENES / "periodic_flight.yaml"
@@ -89,7 +92,7 @@ def test_a_perturbed_release_is_not_an_impulse():
         for zd in (0.0, 0.05):
             sc = _scene(raw, zd=zd)
             tb = flight.run(sc).table
-            idx = {c: i for i, c in enumerate(flight.columns(sc))}
+            idx = {c: i for i, c in enumerate(records.columns(sc))}
             acc.append((tb[1, idx["zd"]] - tb[0, idx["zd"]]) / sc.dt)
         change[spp] = acc[1] - acc[0]
     assert abs(change[40]) > 0.0
@@ -99,12 +102,12 @@ def test_a_perturbed_release_is_not_an_impulse():
 def test_the_energy_term_is_the_energy_the_air_takes():
     """Eq. (6)'s energy term, loss = W_joints - (E_f - E_s), equals -W_air over the period
     (the energy balance: the air's work from its own power), to the balance's residual."""
-    sc = scene.parse(periodic.scene_with(small_raw(), periodic.parse_search(small_raw(), "t"),
-                                         periodic.start_values(small_raw(),
-                                                               periodic.parse_search(
+    sc = scene.parse(period_map.scene_with(small_raw(), search_block.parse_search(small_raw(), "t"),
+                                         search_block.start_values(small_raw(),
+                                                               search_block.parse_search(
                                                                    small_raw(), "t"), "t"),
                                          None), "t")
-    out = periodic.evaluate((sc, None))
+    out = period_map.evaluate((sc, None))
     run = flight.run(sc)
     W_air = run.summary["energy"]["work"]["air"]
     assert out["loss"] > 0
@@ -145,18 +148,18 @@ def test_parallel_and_serial_searches_give_the_same_cost():
     """A short butterfly search run in two worker processes and in this process: every
     evaluation's J agrees to 1e-12 (the same flights, whatever the process)."""
     raw = small_raw()
-    spec = periodic.parse_search(raw, "t")
-    w0 = periodic.start_values(raw, spec, "t")
-    sc0 = scene.parse(periodic.scene_with(raw, spec, w0, None), "t")
-    cost = periodic.Cost.of(sc0, spec.weights)
+    spec = search_block.parse_search(raw, "t")
+    w0 = search_block.start_values(raw, spec, "t")
+    sc0 = scene.parse(period_map.scene_with(raw, spec, w0, None), "t")
+    cost = period_map.Cost.of(sc0, spec.weights)
     lo, hi = spec.bounds
 
     def job(w):
-        return scene.parse(periodic.scene_with(raw, spec, w, periodic.TRANSLATE), "t"), 1
+        return scene.parse(period_map.scene_with(raw, spec, w, period_map.TRANSLATE), "t"), 1
 
     def search(executor):
-        p = trim.Problem(spec.names, lo, hi, w0, job, periodic.evaluate, cost.residuals, 6,
-                         periodic.OUTPUTS, 1e-3)
+        p = trim.Problem(spec.names, lo, hi, w0, job, period_map.evaluate, cost.residuals, 6,
+                         period_map.OUTPUTS, 1e-3)
         s = trim.Search(p, executor, trim.Log(None, p.names, p.outputs))
         s.run(p.u(w0), 9)
         return {ev.u: s.J(ev.outputs) for ev in s.log.known.values()}
@@ -177,9 +180,9 @@ def test_the_shipped_orbit_repeats_its_state_after_a_period():
     period: |dz| < 1 mm, |d pitch| < 1 deg, |d xd|, |d zd| < 0.02 m/s, |d pitch rate| < 30
     deg/s, mean forward speed > 0.5 m/s."""
     sc = scene.load(PERIODIC, {"time": {"periods": 1}, "output": None})
-    out = periodic.evaluate((sc, None))
+    out = period_map.evaluate((sc, None))
     assert out["error"] is None
-    for s, tol in periodic.TOLERANCE.items():
+    for s, tol in period_map.TOLERANCE.items():
         assert abs(out[f"end.{s}"] - out[f"start.{s}"]) < tol, s
     assert out["dx"] / sc.period > 0.5
 

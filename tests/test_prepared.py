@@ -5,7 +5,10 @@ import numpy as np
 import pytest
 import taichi as ti
 
-from taichi_flap import aero, runtime, wing
+from taichi_flap.core import runtime
+from taichi_flap.engine import wing
+from taichi_flap.engine.config import AeroConfig
+from taichi_flap.engine.lattice import VortexLattice
 from taichi_flap.kernels import biot_savart, fused, lattice, prepared
 
 runtime.ensure()
@@ -116,11 +119,11 @@ def test_mistakes_are_named():
 
 
 def _rect_lattice():
-    cfg = aero.AeroConfig(nc=3, ns=4, rho=1.2, v_inf=(1.0, 0.0, 0.0), dt=0.05,
+    cfg = AeroConfig(nc=3, ns=4, rho=1.2, v_inf=(1.0, 0.0, 0.0), dt=0.05,
                           core_radius=0.02, wake_rows=12, symmetric=True, shed_every=1)
     X, _ = wing.mesh(wing.rectangle(4.0, 1.0), 3, 4)
     X[1] = np.abs(X[1]) + 0.05
-    return aero.VortexLattice(cfg), X
+    return VortexLattice(cfg), X
 
 
 def _camber(vl, height):

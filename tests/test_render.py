@@ -7,7 +7,9 @@ import sys
 import numpy as np
 import pytest
 
-from taichi_flap import api, render, snapshots, view
+from taichi_flap import api
+from taichi_flap.files import snapshots
+from taichi_flap.viz import render, view
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -70,7 +72,7 @@ def test_the_wing_is_drawn_where_it_is(backend):
     if backend == "ggui":
         rgb = render.GGUI(size, len(f.wing), 1).draw(f, cam, 1.0)
     else:
-        from taichi_flap import render_mpl
+        from taichi_flap.viz import render_mpl
 
         rgb = render_mpl.draw(f, cam, 1.0, size)
     assert rgb.shape[:2] == (150, 200)
@@ -114,7 +116,7 @@ def test_colour_bar_and_paste():
 
 
 def test_video_frames_are_the_snapshots_nearest_to_every_interval(tmp_path):
-    from taichi_flap import pictures
+    from taichi_flap.viz import pictures
 
     (tmp_path / "snapshots").mkdir()
     times = [0.0, 0.01, 0.02, 0.035, 0.04]

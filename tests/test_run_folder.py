@@ -1,4 +1,4 @@
-"""A run's output folder (taichi_flap/run_folder.py, monitor.py): results streamed while the
+"""A run's output folder (taichi_flap/files/run_folder.py, monitor.py): results streamed while the
 run computes, a stop at the end of a step that keeps them, checkpoints from which a resumed
 run is bitwise the uninterrupted one, and a folder that a run owns."""
 import json
@@ -12,7 +12,9 @@ import pytest
 import yaml
 
 from conftest import ROOT
-from taichi_flap import api, cli, output, run_folder, snapshots
+from taichi_flap import api, cli
+from taichi_flap.core import output
+from taichi_flap.files import run_folder, snapshots
 
 # a heaving wing with a free wake and snapshots: every part of the lattice's state matters
 WING = {
@@ -223,7 +225,7 @@ def test_overwrite_takes_a_run_folder_from_before_manifests(tmp_path):
 
 def test_an_unwritable_folder_is_found_before_anything_is_computed(tmp_path, monkeypatch):
     """(As root a read-only mode is no obstacle, so the probe's failure is made here.)"""
-    from taichi_flap import simulate
+    from taichi_flap.engine import simulate
 
     def refuse(*a, **k):
         raise PermissionError(13, "Permission denied")
@@ -241,7 +243,8 @@ def test_every_column_has_its_unit_in_the_docs():
     """docs/outputs.md lists each column of each CSV with the unit summary.json gives it
     (angles in rad); that summary.json names every column is asserted on the runs above
     and below (a wing's, a butterfly's)."""
-    from taichi_flap import flight, simulate
+    from taichi_flap.butterfly import records
+    from taichi_flap.engine import simulate
 
     doc = (ROOT / "docs" / "outputs.md").read_text()
     rows = {}
@@ -249,10 +252,10 @@ def test_every_column_has_its_unit_in_the_docs():
         cells = [c.strip().strip("`") for c in line.strip().strip("|").split("|")]
         if line.startswith("| `") and len(cells) >= 3:
             rows.setdefault(cells[0], set()).add(cells[1])
-    for name, unit in {**simulate.UNITS, **flight.UNITS}.items():
+    for name, unit in {**simulate.UNITS, **records.UNITS}.items():
         assert unit in rows.get(name, ()), (name, unit)
     for angle in ("th_t", "th_a", "beta", "eta", "th", "th_des"):
-        assert flight.UNITS[angle] == "rad"
+        assert records.UNITS[angle] == "rad"
     for csv in ("field_T.csv", "convergence.csv", "search.csv"):
         assert f"`{csv}`" in doc
 

@@ -1,10 +1,10 @@
-"""The one ti.init (taichi_flap/runtime.py): CPU and float64 by default; asking for a GPU
+"""The one ti.init (taichi_flap/core/runtime.py): CPU and float64 by default; asking for a GPU
 where there is none says so in one line and runs on the CPU."""
 import subprocess
 import sys
 
 from conftest import ROOT
-from taichi_flap import runtime
+from taichi_flap.core import runtime
 
 
 def test_default_backend_is_the_cpu_and_a_second_call_keeps_it():
@@ -15,7 +15,7 @@ def test_default_backend_is_the_cpu_and_a_second_call_keeps_it():
 
 
 def test_gpu_request_falls_back_to_the_cpu_with_one_line():
-    code = "from taichi_flap import runtime; print(runtime.ensure('gpu'))"
+    code = "from taichi_flap.core import runtime; print(runtime.ensure('gpu'))"
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 0
@@ -48,7 +48,7 @@ def test_a_process_that_started_taichi_exits_cleanly():
     with status 0. With the BLAS limited after ti.init (threadpoolctl scanning the libraries
     Taichi had loaded) about one in four crashed at exit (SIGSEGV or SIGBUS after their last
     line; measured 3 in 8; this test failed 2 runs in 2 with that order)."""
-    code = "from taichi_flap import runtime; runtime.ensure('cpu')"
+    code = "from taichi_flap.core import runtime; runtime.ensure('cpu')"
     status = [subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                              timeout=120).returncode for _ in range(10)]
     assert status == [0] * 10

@@ -1,4 +1,4 @@
-"""Reading scene files (taichi_flap/scene_file.py, behind scene.read_yaml): whatever a file
+"""Reading scene files (taichi_flap/scene/scene_file.py, behind scene.read_yaml): whatever a file
 holds, loading it ends within a second in a scene or in a SceneError, never in a hang, a
 traceback or a giant message; at the command line that is exit 2 and one short line naming the
 file (and the key where there is one)."""
@@ -13,8 +13,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from conftest import SCENES
-from taichi_flap import cli, scene, scene_file
-from taichi_flap.errors import SceneError
+from taichi_flap import cli, scene
+from taichi_flap.core.errors import SceneError
+from taichi_flap.scene import scene_file
+from taichi_flap.scene.reader import short
 
 GOOD = {
     "name": "loader-test", "model": "wing", "fluid": {"density": 1.0, "speed": 1.0},
@@ -260,7 +262,7 @@ def test_node_count_limit():
 
 
 def test_short_quotes_are_cheap_whatever_the_value():
-    """scene._short (every quoted value in an error message) on values that repr() would
+    """scene.reader.short (every quoted value in an error message) on values that repr() would
     take minutes, gigabytes or an exception to print."""
     shared = ["lol"] * 10
     for _ in range(9):
@@ -272,7 +274,7 @@ def test_short_quotes_are_cheap_whatever_the_value():
               {"k" * 1000: ["v" * 1000]}, "a\nb\r\x00"]
     for v in values:
         t0 = time.perf_counter()
-        s = scene._short(v)
+        s = short(v)
         assert len(s) <= 40 and s.isprintable() and time.perf_counter() - t0 < 0.1
 
 

@@ -1,11 +1,12 @@
-"""The wing time loop (taichi_flap/simulate.py): coefficients, steady convergence, period
+"""The wing time loop (taichi_flap/engine/simulate.py): coefficients, steady convergence, period
 statistics."""
 import math
 
 import numpy as np
 import pytest
 
-from taichi_flap import scene, simulate
+from taichi_flap import scene
+from taichi_flap.engine import simulate
 
 STEADY = {
     "name": "s", "model": "wing", "fluid": {"density": 1.0, "speed": 1.0},

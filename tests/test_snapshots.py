@@ -6,7 +6,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from taichi_flap import aero, api, field, snapshots, vtk_files
+from taichi_flap import api
+from taichi_flap.engine.lattice import VortexLattice
+from taichi_flap.files import snapshots, vtk_files
+from taichi_flap.viz import field
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -28,7 +31,7 @@ def run(tmp_path_factory):
     moved wake, and the roll-up velocity)."""
     out = tmp_path_factory.mktemp("tethered")
     seen = []
-    original = aero.VortexLattice.advance
+    original = VortexLattice.advance
 
     def spy(self, result):
         before = {"ring": result.ring.copy(), "gamma": result.gamma.copy(),
@@ -45,7 +48,7 @@ def run(tmp_path_factory):
         seen.append(before)
 
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(aero.VortexLattice, "advance", spy)
+        mp.setattr(VortexLattice, "advance", spy)
         res = api.run(SCENE, COARSE, outdir=out)
     assert res.error is None
     return out, res, seen

@@ -1,4 +1,4 @@
-"""The tethered sensor (taichi_flap/flight.py) in vacuum, against the momentum balance of the
+"""The tethered sensor (taichi_flap/butterfly/flight.py) in vacuum, against the momentum balance of the
 whole butterfly computed independently of the sensor's code path.
 
 With the air density at zero and gravity on, the thorax held still at the scene's pose, the
@@ -17,8 +17,9 @@ import numpy as np
 import pytest
 
 from conftest import SCENES
-from taichi_flap import flight, scene
-from taichi_flap import multibody as mb
+from taichi_flap import scene
+from taichi_flap.butterfly import config, flight
+from taichi_flap.butterfly import multibody as mb
 
 H_STEP = 5e-5      # s, the finite-difference step (T / 1920)
 
@@ -37,7 +38,7 @@ def q_at(sc, t):
     """The held thorax (the scene's pose) and the joints on their trajectories at t."""
     q = np.zeros(mb.NQ)
     q[:3] = sc.thorax
-    for k, name in enumerate(flight.JOINTS):
+    for k, name in enumerate(config.JOINTS):
         q[3 + k] = sc.joints[name](t)[0]
     return q
 

@@ -1,4 +1,4 @@
-"""The passive torsion wing (taichi_flap/torsion.py, its coupling in flight.py and
+"""The passive torsion wing (taichi_flap/butterfly/torsion.py, its coupling in butterfly/coupled.py and
 integrate.trapezoidal): section 5 of the paper, eqs. (7)-(8).
 
 The feathering joint is a spring-damper about the desired angle theta_d; what must hold:
@@ -15,8 +15,9 @@ import yaml
 from scipy.optimize import least_squares
 
 from conftest import SCENES
-from taichi_flap import api, butterfly, cli, flight, integrate, multibody as mb, scene, torsion
-from taichi_flap import wing
+from taichi_flap import api, cli, scene
+from taichi_flap.butterfly import preset as butterfly, flight, integrate, multibody as mb, torsion
+from taichi_flap.engine import wing
 
 K_PAPER = 6.0e-4                    # N m/rad, section 5.1 (measured on living butterflies)
 

@@ -5,7 +5,7 @@ reuse of its scratch."""
 import numpy as np
 import pytest
 
-from taichi_flap import runtime
+from taichi_flap.core import runtime
 
 runtime.ensure()
 

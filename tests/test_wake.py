@@ -1,9 +1,10 @@
-"""The free wake (taichi_flap/aero.py): its vertices move with the local flow at second order,
+"""The free wake (taichi_flap/engine/lattice.py): its vertices move with the local flow at second order,
 its cores grow as the scene asks, and nothing crosses the mirror plane."""
 import numpy as np
 import pytest
 
-from taichi_flap import scene, simulate
+from taichi_flap import scene
+from taichi_flap.engine import simulate
 from test_aero import BASE as AERO_BASE
 
 # the flapping wing of tests/test_aero.py, shedding every step, with a visible core
@@ -74,7 +75,7 @@ def test_the_tumble_flies_through_reversed_flow_with_its_books_balanced():
     the version before, whose nascent row folded over the wing: residual 3.9e-3, condition
     77 times its first (cond 873), a jump of 7.9 (14.7 at 500 steps, 0.58 % of the energy)."""
     from conftest import SCENES
-    from taichi_flap import flight
+    from taichi_flap.butterfly import flight
 
     sc = scene.load(SCENES / "tumble.yaml", {"time": {"steps_per_period": 200},
                                              "wake": {"shed_per_period": 20}})
@@ -144,7 +145,7 @@ def test_the_shed_line_sits_at_the_centroid_of_what_left_the_trailing_edge(free)
     (U + u_TE - v_TE): what left the trailing edge over the time tau since the last shedding
     has travelled with the air relative to the edge (mainstream U, induced velocity u_TE,
     the edge's own velocity v_TE), and E sits at its centroid, plus the offset f dt of the
-    newest (aero.py; the plate's flow never reverses, so kernels/geometry.py's guard against
+    newest (engine/lattice.py; the plate's flow never reverses, so kernels/geometry.py's guard against
     an edge-first trailing edge stays idle). u_TE is the velocity query at the trailing edge at
     the last roll-up
     (every shedding here; zero for a prescribed wake), with the shed core (the roll-up's sum
@@ -196,7 +197,7 @@ def test_a_trailing_edge_moving_edge_first_keeps_its_shed_line_off_the_wing():
 
 
 # ---------------------------------------------------------------- the tethered butterfly
-from taichi_flap import flight  # noqa: E402
+from taichi_flap.butterfly import coupled, flight  # noqa: E402
 
 SHORT_TETHERED = {"time": {"steps_per_period": 500, "periods": 1, "warmup_periods": 1}}
 
@@ -211,7 +212,7 @@ def run_recording_the_wake(overrides, every=5):
     sc = scene.load(SCENES / "tethered.yaml", overrides)
     rec = {"ymin": [], "speed": [], "span_len": [], "chord_len": [], "age": [], "step": [],
            "gamma_te": [], "lines": [], "te_speed": [], "te_strip": []}
-    original = flight.Coupled.commit
+    original = coupled.Coupled.commit
     holder = {}
 
     def commit(self):
@@ -234,11 +235,11 @@ def run_recording_the_wake(overrides, every=5):
         rec["te_speed"].append(np.linalg.norm(te_d, axis=0).max())
         rec["te_strip"].append(np.linalg.norm(np.diff(te, axis=1), axis=0).max())
 
-    flight.Coupled.commit = commit
+    coupled.Coupled.commit = commit
     try:
         run = flight.run(sc)
     finally:
-        flight.Coupled.commit = original
+        coupled.Coupled.commit = original
     return sc, run, rec, holder["vl"]
 
 
@@ -250,7 +251,7 @@ def tethered_wake():
 def test_the_half_wake_stays_on_its_side_of_the_mirror_plane(tethered_wake):
     """The butterfly's half model: the induced velocity normal to the mirror plane y = 0
     vanishes there to round-off (wing, wake and images), and no wake vertex ever crosses it,
-    with nothing clamping them (aero.py moves every vertex with its velocity only)."""
+    with nothing clamping them (engine/lattice.py moves every vertex with its velocity only)."""
     sc, run, rec, vl = tethered_wake
     assert run.error is None
     assert min(rec["ymin"]) > 0.0
@@ -308,7 +309,7 @@ def release_kinks(sc, table, columns):
 
 
 def test_the_step_in_the_loads_at_each_release_is_a_first_order_lumping_error():
-    """Lumping the vorticity shed over an interval T_s on one line (aero.py) leaves a step in
+    """Lumping the vorticity shed over an interval T_s on one line (engine/lattice.py) leaves a step in
     the loads at each release, when the newest vorticity moves from the line's centroid back
     to the trailing edge: a change of slope in L at those steps, at most what a delay of half
     an interval would make, max|dL/dt| T_s / 2, and shrinking at least in proportion to T_s
@@ -449,21 +450,20 @@ def test_the_treecode_rolls_the_wake_up_as_the_direct_sum_does():
                                        ({"tree_theta": 1.5}, "wake.tree_theta"),
                                        ({"tree_theta": -0.1}, "wake.tree_theta")])
 def test_a_bad_wake_method_names_its_key(extra, key):
-    from taichi_flap.errors import SceneError
+    from taichi_flap.core.errors import SceneError
     with pytest.raises(SceneError, match=key.replace(".", r"\.")):
         scene.parse({**BASE, "wake": {**BASE["wake"], **extra}})
 
 
 def test_auto_takes_the_tree_from_its_size_on_and_the_settings_agree(monkeypatch):
-    """method auto rolls up with the direct sum below aero.TREE_MIN_SEGMENTS segments and with
+    """method auto rolls up with the direct sum below bindings.TREE_MIN_SEGMENTS segments and with
     the treecode from there on (the threshold lowered here to the run's size); the scene's
     names and default match the engine's, and the summary records them."""
-    from taichi_flap import aero
+    from taichi_flap.engine import bindings, config
     from taichi_flap.kernels import treecode
-    assert scene.WAKE_METHODS == aero.WAKE_METHODS
-    assert scene.TREE_THETA == treecode.THETA == aero.AeroConfig.tree_theta
-    assert scene.ROLLUP_PRECISIONS == aero.ROLLUP_PRECISIONS
-    assert scene.VortexModel.rollup_precision == aero.AeroConfig.rollup_precision
+    assert config.TREE_THETA == treecode.THETA == config.AeroConfig.tree_theta
+    assert config.VortexModel.tree_theta == config.TREE_THETA
+    assert config.VortexModel.rollup_precision == config.AeroConfig.rollup_precision
     sc = scene.parse({**BASE, "time": {"dt": 0.02, "duration": 0.2}})
     assert sc.vortex.summary()["wake_method"] == "auto"
     assert simulate.run_wing(sc).summary["settings"]["wake_method"] == "auto"
@@ -472,7 +472,7 @@ def test_auto_takes_the_tree_from_its_size_on_and_the_settings_agree(monkeypatch
                         lambda self, *a, **k: used.append(a[7]) or a[9].fill(0.0))
     vl, X_W = simulate.build(sc)
     n_full = vl.n_block + 2 * (2 * sc.ns + 1)       # the lattice after two sheddings
-    monkeypatch.setattr(aero, "TREE_MIN_SEGMENTS", n_full)
+    monkeypatch.setattr(bindings, "TREE_MIN_SEGMENTS", n_full)
     for n in range(4):
         vl.advance(vl.evaluate(*sc.motion.place(X_W, n * sc.dt)))
     assert used and min(used) >= n_full

@@ -1,8 +1,8 @@
-"""Planforms and meshes (taichi_flap/wing.py)."""
+"""Planforms and meshes (taichi_flap/engine/wing.py)."""
 import numpy as np
 import pytest
 
-from taichi_flap import wing
+from taichi_flap.engine import wing
 
 
 def test_rectangle_area_span_and_mean_chord():

@@ -83,7 +83,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "scenes" / "validation" / "impulsive_ar8.yaml"
 
-from taichi_flap import runtime  # noqa: E402
+from taichi_flap.core import runtime  # noqa: E402
 
 # the only ti.init: float64, the CPU with all cores, or with --gpu CUDA; the
 # header prints the backend that ran (a missing GPU falls back to the CPU with one line)
@@ -92,7 +92,7 @@ runtime.ensure("gpu" if "--gpu" in sys.argv[1:] else "cpu")
 import taichi as ti  # noqa: E402
 
 from taichi_flap import scene as scene_mod  # noqa: E402
-from taichi_flap import simulate  # noqa: E402
+from taichi_flap.engine import simulate, wake  # noqa: E402
 from taichi_flap.kernels import fused, lattice  # noqa: E402
 from taichi_flap.kernels.biot_savart import (  # noqa: E402
     FOUR_PI_INV, mixed_scratch, SCRATCH_SHAPE, segment_velocity, velocity_at_points)
@@ -363,7 +363,7 @@ def step_evals(vl):
     # the wake block at collocation points and midpoints, then the wing block at both (the
     # influence matrix at the former, the loads at the latter); kernels/fused.py
     ev = f * ((npan + nmid) * lattice.segment_count(R, ns) + (npan + nmid) * vl.n_block)
-    # the roll-up (aero.VortexLattice._rollup): the whole lattice (wing block and wake) at the
+    # the roll-up (engine/wake.rollup): the whole lattice (wing block and wake) at the
     # R material lines' vertices and at the trailing edge, once every rollup_every steps
     adv = (f * ((R + 1) * (ns + 1) * lattice.segment_count(nc + 1 + R, ns))
            if vl.cfg.free_wake else 0)
@@ -436,7 +436,7 @@ def rollup_precisions(vl, repeats=3):
     for name in ("double", "mixed"):
         u = np.zeros((3, n_pts))
         args = [res.ring, res.gamma, res.shed_line, vl.wake_lines, vl.wake_gamma,
-                vl._current_line_c2(res), 0, r1, pts, c2, n_pts, vl.sym, vl.seg_a, vl.seg_b,
+                wake.current_line_c2(vl, res), 0, r1, pts, c2, n_pts, vl.sym, vl.seg_a, vl.seg_b,
                 vl.seg_g, vl.seg_c2, u, vl.partial]
         kernel = fused.lattice_velocity
         if name == "mixed":
@@ -498,8 +498,10 @@ def bench_pictures(n_frames):
     of the tethered butterfly with the paper's wake (two periods, 40 rows)."""
     import tempfile
 
-    from taichi_flap import api, field, field_figure, render, snapshots, view
-    from taichi_flap.output_options import FieldSpec
+    from taichi_flap import api
+    from taichi_flap.viz import field, field_figure, render, view
+    from taichi_flap.files import snapshots
+    from taichi_flap.files.output_options import FieldSpec
 
     out = Path(tempfile.mkdtemp(prefix="bench_pictures_"))
     t_end = 0.096
@@ -537,7 +539,7 @@ def bench_pictures(n_frames):
         res["video_fps"] = len(frames) / (time.perf_counter() - t0)
     except render.Unavailable as exc:
         res["ggui"] = str(exc)
-    from taichi_flap import render_mpl
+    from taichi_flap.viz import render_mpl
 
     t0 = time.perf_counter()
     for x in frames[:3]:

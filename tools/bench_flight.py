@@ -26,7 +26,7 @@ so nearly all of it is the kernel's own work; before_solve and after_solve for a
 wing, plain calls with Taichi's handling of their arguments), the LAPACK solves
 (the multibody model's small ones only, for a small wing), the rest of VortexLattice.evaluate, the roll-up's launch
 (fused.lattice_velocity_mixed, or lattice_velocity in double precision, bound too, or the
-treecode) and the rest of VortexLattice._rollup, the rest of
+treecode) and the rest of engine/wake.rollup, the rest of
 VortexLattice.advance (shedding, the wake's convection), the multibody model and the rest
 (the flight loop, kinematics, recording). The targets (issue 10, on the project's quiet
 2-core reference machine) are <= 0.3 s a period tethered and <= 0.6 s in free flight;
@@ -45,11 +45,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from taichi_flap import runtime  # noqa: E402
+from taichi_flap.core import runtime  # noqa: E402
 
 runtime.ensure("gpu" if "--gpu" in sys.argv[1:] else "cpu")   # --gpu: see tools/bench.py
 
-from taichi_flap import flight, scene  # noqa: E402
+import numpy as np  # noqa: E402
+
+from taichi_flap import scene  # noqa: E402
+from taichi_flap.butterfly import flight  # noqa: E402
 
 
 def load(name: str, spp: int, warmup: int = 2):
@@ -142,9 +145,9 @@ EVAL_LAUNCHES = "Taichi launches of the evaluations (evaluate_small or before/af
 LAPACK = "LAPACK solves (np.linalg.solve)"
 EVAL_REST = "VortexLattice.evaluate, the rest (Python, NumPy)"
 ROLLUP_LAUNCH = "roll-up launch (fused.lattice_velocity(_mixed) or the treecode)"
-ROLLUP_REST = "roll-up, the rest of VortexLattice._rollup (NumPy)"
+ROLLUP_REST = "roll-up, the rest of engine/wake.rollup (NumPy)"
 ADVANCE_REST = "VortexLattice.advance, the rest (shedding, convection)"
-MULTIBODY = "multibody (taichi_flap/multibody.py)"
+MULTIBODY = "multibody (taichi_flap/butterfly/multibody.py)"
 REST = "rest (flight loop, kinematics, recording)"
 
 
@@ -155,17 +158,18 @@ def breakdown(sc) -> tuple[dict, dict]:
     the time of its functions less that of the other lines' functions called from them
     (VortexLattice.evaluate less its launches and solve, and so on), so that the lines add up
     to the period. Functions a version of the package lacks are skipped."""
-    from taichi_flap import aero, multibody
+    from taichi_flap.butterfly import multibody
+    from taichi_flap.engine import wake
+    from taichi_flap.engine.lattice import VortexLattice as VL
     from taichi_flap.kernels import fused
-    VL = aero.VortexLattice
     targets = [(fused, n, EVAL_LAUNCHES)
                for n in ("evaluate_small", "before_solve", "after_solve")]
-    targets += [(aero.np.linalg, "solve", LAPACK)]   # multibody's 3 x 3 (free flight) too
+    targets += [(np.linalg, "solve", LAPACK)]   # multibody's 3 x 3 (free flight) too
     targets += [(VL, "evaluate", EVAL_REST)]
     targets += [(fused, n, ROLLUP_LAUNCH) for n in ("lattice_velocity", "lattice_velocity_mixed")]
     from taichi_flap.kernels import treecode
     targets += [(treecode.SegmentTree, "velocity", ROLLUP_LAUNCH)]
-    targets += [(VL, "_rollup", ROLLUP_REST)]
+    targets += [(wake, "rollup", ROLLUP_REST)]
     targets += [(VL, "advance", ADVANCE_REST)]
     targets += [(multibody, n, MULTIBODY)
                 for n in ("poses", "dynamics_parts", "point_jacobian", "angular_jacobian",

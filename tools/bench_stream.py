@@ -21,7 +21,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from taichi_flap import api, monitor, run_folder  # noqa: E402
+from taichi_flap import api
+from taichi_flap.core import monitor
+from taichi_flap.files import run_folder  # noqa: E402
 
 
 def main():

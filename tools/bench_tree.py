@@ -28,7 +28,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from taichi_flap import runtime  # noqa: E402
+from taichi_flap.core import runtime  # noqa: E402
 
 runtime.ensure()
 

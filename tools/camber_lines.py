@@ -1,4 +1,4 @@
-"""The camber lines of taichi_flap/camber.py drawn (docs/images/camber_lines.png): the
+"""The camber lines of taichi_flap/engine/camber.py drawn (docs/images/camber_lines.png): the
 parabolic arc, NACA 2412 and the paper's two-plane airfoil (Fig. 11) at three sharpnesses, with
 its two planes, and flat when the planes coincide.
 
@@ -26,7 +26,7 @@ def main(argv=None) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from taichi_flap import camber, wing
+    from taichi_flap.engine import camber, wing
 
     C = camber.constant
     pf = wing.rectangle(6.0, 1.0)

@@ -40,7 +40,8 @@ LEVELS = {
 def _fly(job):
     """(level, which, path, overrides, threads) -> (level, which, t/T, beta, L, D, M)."""
     level, which, path, over, threads = job
-    from taichi_flap import flight, scene
+    from taichi_flap.butterfly import flight
+    from taichi_flap import scene
     from taichi_flap.studies.runner import set_threads
 
     set_threads(threads)

@@ -90,8 +90,9 @@ def main(argv=None) -> int:
     ap.add_argument("-o", "--out", default=str(ROOT / "runs" / "fig15"))
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args(argv)
-    from taichi_flap import plots, scene
-    from taichi_flap.output import atomic_write
+    from taichi_flap.viz import plots
+    from taichi_flap import scene
+    from taichi_flap.core.output import atomic_write
     from taichi_flap.studies import runner
 
     out = Path(args.out)
@@ -128,7 +129,7 @@ def main(argv=None) -> int:
 
 
 def _window(path, runs, lo: float = 0.5, hi: float = 0.75):
-    from taichi_flap.plots import plt, save_png
+    from taichi_flap.viz.plots import plt, save_png
 
     fig, ax = plt.subplots(figsize=(7.0, 3.2))
     for label, cols, tb in runs:

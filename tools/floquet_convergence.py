@@ -32,8 +32,8 @@ def main(argv=None) -> int:
     ap.add_argument("-o", "--out", default=str(ROOT / "runs" / "floquet_convergence.json"))
     args = ap.parse_args(argv)
     from taichi_flap import scene
-    from taichi_flap.output import atomic_write
-    from taichi_flap.studies import periodic, runner
+    from taichi_flap.core.output import atomic_write
+    from taichi_flap.studies import runner, stability
 
     base = scene.load(args.scene)
     spp = base.steps_per_period
@@ -44,7 +44,7 @@ def main(argv=None) -> int:
     res = {}
     for name, (over, fd) in cases.items():
         sc = scene.load(args.scene, over or None)
-        res[name] = periodic.multipliers_of(sc, ex, fd)
+        res[name] = stability.multipliers_of(sc, ex, fd)
         print(f"{name}: {res[name]['wall_s']:.0f} s", flush=True)
     ex.close()
     mu = {k: np.array([complex(*m["mu"]) for m in v["modes"]]) for k, v in res.items()}

@@ -1,4 +1,4 @@
-"""How far the multi-rate wake sum (taichi_flap/aero.py) moves a butterfly run, and its time.
+"""How far the multi-rate wake sum (taichi_flap/engine/lattice.py) moves a butterfly run, and its time.
 
 Runs a shipped scene (two warm-up periods, one recorded, its own resolution) with the whole
 wake summed at the wing every step (wake.far_sums_per_period = steps_per_period), then
@@ -22,7 +22,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from taichi_flap import flight, scene  # noqa: E402
+from taichi_flap import scene  # noqa: E402
+from taichi_flap.butterfly import flight
 
 COLUMNS = ("L", "D", "M", "x", "z", "th_t", "xd", "zd", "th_t_d", "th", "tau_th")
 

@@ -27,7 +27,8 @@ sys.path.insert(0, str(ROOT))
 
 
 def main(argv=None) -> int:
-    from taichi_flap import flight, scene
+    from taichi_flap.butterfly import flight
+    from taichi_flap import scene
 
     argv = sys.argv[1:] if argv is None else argv
     spp = int(argv[0]) if argv else 200

@@ -39,8 +39,8 @@ about. The readings:
   lists zeroed), every other joint as in A; "normal" loads only. --glide-all adds the same
   row for every reading.
 
-The half model cannot let the wing cross its mirror plane y = 0 (flight.py stops there). With
-the wing joint 4 mm beside the body axis (taichi_flap/butterfly.py's choice, not the
+The half model cannot let the wing cross its mirror plane y = 0 (butterfly/coupled.py stops there). With
+the wing joint 4 mm beside the body axis (taichi_flap/butterfly/preset.py's choice, not the
 paper's), readings B, D2 and D3 swing the root trailing edge through it near the top of the
 stroke (a raised, pronated wing's trailing edge turns towards the other wing: the clap the
 half model cannot represent). Before running, the clearance (the least y of the wing's mesh
@@ -53,17 +53,17 @@ jy, not with the shipped A. The moved geometry is no longer the preset's (y_tip 
 Each row: the reading, its pitch and feathering reference, the joint's y (jy, mm), the load
 model; the wing's incidence at mid-downstroke (below); the mean and the peak (max) over the
 recorded period of L and D (mN) and M (uN m, head up, about the thorax centre of mass, as
-flight.sensor reports it), the phase t/T of the peak L (0 at the top of the stroke, the
+coupled.sensor reports it), the phase t/T of the peak L (0 at the top of the stroke, the
 reversal at about 0.573); M about the wing joint (Mj: the multibody model's joint_W; mean and
-peak); inL%: the largest inertial part of L over the largest |L| (flight.summarise's
+peak); inL%: the largest inertial part of L over the largest |L| (records.summarise's
 inertial_peak_fraction_L; the paper: "up to 20 % of the maximum of L"); s: the run's wall
 time.
 
-Incidence. Frames of taichi_flap.multibody: inertial I with x forward (the head's way), z
+Incidence. Frames of taichi_flap.butterfly.multibody: inertial I with x forward (the head's way), z
 up; the mainstream blows along -x_I. The wing frame W: span along +y_W, the chord from the
 leading edge aft along -x_W, z_W dorsal. At mid-downstroke (the instant t* at which beta
 passes its mean, 20 deg, going down; found on the scene's beta series of reading A, the same
-for every reading), the left wing's flat mesh (flight.wing_mesh) is placed by the poses of
+for every reading), the left wing's flat mesh (coupled.wing_mesh) is placed by the poses of
 q(t*) (multibody.poses: x = P.p_W + P.R_W X_W); at mid-span (halfway along the mesh's
 spanwise stations from the root) the chord c runs from the leading edge to the trailing edge,
 s = y_W is the span direction and n = s x c / |c| the dorsal normal. A direction u of the
@@ -160,15 +160,15 @@ def mid_downstroke(beta) -> float:
 def incidence(sc, t: float) -> tuple[float, float]:
     """(geometric, effective) incidence of the left wing's mid-span chord at t, deg (module
     docstring: frames, sign)."""
-    from taichi_flap import flight
-    from taichi_flap import multibody as mb
+    from taichi_flap.butterfly import config, coupled
+    from taichi_flap.butterfly import multibody as mb
 
     q, qd = np.zeros(mb.NQ), np.zeros(mb.NQ)
     q[:3] = sc.thorax                                      # held still: qd[:3] = 0
-    for k, name in enumerate(flight.JOINTS):
+    for k, name in enumerate(config.JOINTS):
         q[3 + k], qd[3 + k], _ = sc.joints[name](t)
     P = mb.poses(sc.model, q)
-    X_W, _ = flight.wing_mesh(sc)                          # (3, nc+1, ns+1) in W
+    X_W, _ = coupled.wing_mesh(sc)                          # (3, nc+1, ns+1) in W
     y = X_W[1, 0, :]                                       # stations from the root
     y_mid = 0.5 * (y[0] + y[-1])
     at = lambda row: np.array([np.interp(y_mid, X_W[1, row, :], X_W[k, row, :])
@@ -195,15 +195,15 @@ def incidence(sc, t: float) -> tuple[float, float]:
 def clearance(sc, n: int = 400) -> float:
     """The least y (m) of the left wing's mesh over a period (n instants): < 0 crosses the
     half model's mirror plane."""
-    from taichi_flap import flight
-    from taichi_flap import multibody as mb
+    from taichi_flap.butterfly import config, coupled
+    from taichi_flap.butterfly import multibody as mb
 
-    X_W = flight.wing_mesh(sc)[0].reshape(3, -1)
+    X_W = coupled.wing_mesh(sc)[0].reshape(3, -1)
     q = np.zeros(mb.NQ)
     q[:3] = sc.thorax
     low = math.inf
     for t in np.linspace(0.0, sc.period, n, endpoint=False):
-        for k, name in enumerate(flight.JOINTS):
+        for k, name in enumerate(config.JOINTS):
             q[3 + k] = sc.joints[name](t)[0]
         P = mb.poses(sc.model, q)
         low = min(low, float((P.R_W[1] @ X_W).min() + P.p_W[1]))
@@ -219,7 +219,7 @@ def with_joint_y(sc, y: float):
 
 def joint_offset(sc) -> np.ndarray:
     """d = p_B - p_W (3,) in I, m, at the held thorax."""
-    from taichi_flap import multibody as mb
+    from taichi_flap.butterfly import multibody as mb
 
     q = np.zeros(mb.NQ)
     q[:3] = sc.thorax
@@ -228,7 +228,7 @@ def joint_offset(sc) -> np.ndarray:
 
 
 def fly(sc, t_star: float) -> dict:
-    from taichi_flap import flight
+    from taichi_flap.butterfly import flight
 
     t0 = time.perf_counter()
     run = flight.run(sc)
@@ -291,7 +291,7 @@ def main(argv=None) -> int:
         print(f"unknown reading or load model: {', '.join(bad)}", file=sys.stderr)
         return 2
 
-    from taichi_flap import runtime
+    from taichi_flap.core import runtime
     runtime.ensure("cpu")
     from taichi_flap import scene
 

@@ -9,7 +9,7 @@ import textwrap
 
 import numpy as np
 
-from ..output import atomic_write
+from ..core.output import atomic_write
 
 _XLABEL = {"count": "h = N_finest / N", "truncation": "h = L_finest / L (wake length)",
            "interval": "h = value / finest value", "parameter": "value / smallest value"}
@@ -141,8 +141,8 @@ def write_search_figure(path, rounds, start, found) -> None:
     right, the joint angles over one period of the found scene (solid) beside the starting
     guess (dashed), like Fig. 8 (b)-(c). rounds: the summary's round blocks (their
     "history"); start, found: butterfly scenes."""
-    from ..plots import plt, save_png
-    from ..trajectory import Stacked
+    from ..viz.plots import plt, save_png
+    from ..engine.trajectory import Stacked
 
     fig, ax = plt.subplots(1, 2, figsize=(11.0, 4.2))
     k0 = 0

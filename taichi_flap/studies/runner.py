@@ -21,7 +21,6 @@ per process) with TAICHI_FLAP_THREADS set to its share of the machine's cores.
 from __future__ import annotations
 
 import concurrent.futures as cf
-import hashlib
 import json
 import multiprocessing
 import os
@@ -29,6 +28,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterable
+
+from ..files.run_folder import scene_digest
 
 LEVEL_FILE = "level.json"
 
@@ -62,12 +63,6 @@ class Outcome:
     resumed: bool = False
 
 
-def scene_digest(raw: dict) -> str:
-    """sha256 of a scene mapping (keys sorted), to tell whether a folder holds this scene."""
-    text = json.dumps(raw, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
 def _canonical(obj) -> str:
     return json.dumps(obj, sort_keys=True, default=str)
 
@@ -93,7 +88,7 @@ def set_threads(threads: int | None) -> None:
     """Taichi's CPU threads in this worker process (TAICHI_FLAP_THREADS), before Taichi
     starts; None leaves the default (every core)."""
     if threads:
-        from ..runtime import THREADS_ENV
+        from ..core.runtime import THREADS_ENV
 
         os.environ[THREADS_ENV] = str(int(threads))
 
@@ -103,9 +98,9 @@ def run_level(scene, folder: str, overrides: dict, values: dict, threads: int | 
     threads: Taichi's CPU threads in this process (set before Taichi starts)."""
     set_threads(threads)
     from .. import api
-    from ..output import atomic_write
+    from ..core.output import atomic_write
 
-    from ..runtime import cpu_threads
+    from ..core.runtime import cpu_threads
 
     t0 = time.perf_counter()
     res = api.run(scene, outdir=folder, quiet=True, overwrite=True)   # the study's own folder

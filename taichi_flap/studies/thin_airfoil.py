@@ -13,7 +13,8 @@ import math
 
 import numpy as np
 
-from .. import scene, simulate
+from .. import scene
+from ..engine import simulate
 
 
 def steady_scene(nc: int, alpha_deg: float, camber: dict | None = None, ar: float = 60.0,

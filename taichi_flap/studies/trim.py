@@ -107,7 +107,7 @@ class Log:
                                  "or step); give another output folder")
             self._read()
         else:
-            from ..output import atomic_write
+            from ..core.output import atomic_write
 
             atomic_write(meta, json.dumps({"signature": signature,
                                            "columns": self.header}) + "\n")

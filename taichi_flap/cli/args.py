@@ -1,0 +1,148 @@
+"""The command line's small parts: the argument types (each a one-line error, exit 2), the
+progress bar on stderr and the signals that stop a run at the end of a step.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+
+class Progress:
+    """A progress bar on stderr, shown only once a run has taken more than a few seconds."""
+
+    def __init__(self, quiet: bool, delay: float = 2.0):
+        self.quiet, self.delay = quiet, delay
+        self.t0 = time.perf_counter()
+        self.last = 0.0
+        self.shown = False
+
+    def __call__(self, done: int, total: int):
+        if self.quiet:
+            return
+        now = time.perf_counter()
+        if now - self.t0 < self.delay or (now - self.last < 0.25 and done < total):
+            return
+        self.last = now
+        frac = done / total
+        bar = "#" * int(30 * frac)
+        eta = (now - self.t0) * (1 - frac) / max(frac, 1e-9)
+        sys.stderr.write(f"\r[{bar:<30}] {done}/{total} steps, {eta:5.0f} s left")
+        sys.stderr.flush()
+        self.shown = True
+
+    def close(self):
+        if self.shown:
+            sys.stderr.write("\n")
+
+
+class Stop:
+    """SIGINT and SIGTERM, the first of them, as a request to stop at the end of the step (a
+    second one interrupts at once)."""
+
+    def __init__(self):
+        self.signum = None
+
+    def __enter__(self):
+        import signal
+
+        self._old = {s: signal.signal(s, self._handle) for s in (signal.SIGINT, signal.SIGTERM)}
+        return self
+
+    def _handle(self, signum, frame):
+        if self.signum is not None:          # the second
+            self.signum = signum
+            raise KeyboardInterrupt
+        self.signum = signum
+
+    @property
+    def status(self) -> int:
+        """The exit status of a run stopped by the signal: 128 + its number."""
+        return 128 + int(self.signum or 2)
+
+    def __call__(self) -> bool:
+        return self.signum is not None
+
+    def __exit__(self, *exc):
+        import signal
+
+        for s, h in self._old.items():
+            signal.signal(s, h)
+        return False
+
+
+def positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return n
+
+
+def joined_ranges(argv) -> list:
+    """``--y -0.12:0`` as ``--y=-0.12:0``: argparse takes a value that starts with '-' for an
+    option."""
+    argv, out, i = list(argv), [], 0
+    while i < len(argv):
+        if argv[i] in ("--x", "--y", "--z") and i + 1 < len(argv) and argv[i + 1][:1] == "-" \
+                and ":" in argv[i + 1]:
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(argv[i])
+        i += 1
+    return out
+
+
+def span(text: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected LO:HI in m, got {text[:40]!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise argparse.ArgumentTypeError(f"expected LO:HI with LO < HI, got {text[:40]!r} (an "
+                                         "empty range has no points)")
+    return lo, hi
+
+
+def finite_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"expected a number, got {text[:40]!r}")
+    return v
+
+
+def nonnegative_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = -1.0
+    if not (math.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text[:40]!r}")
+    return v
+
+
+def positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = 0.0
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text[:40]!r}")
+    return v
+
+
+def size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        w = h = 0
+    if not (16 <= w <= 7680 and 16 <= h <= 7680 and w % 2 == 0 and h % 2 == 0):
+        raise argparse.ArgumentTypeError(f"expected WxH in pixels, even numbers from 16 to "
+                                         f"7680, got {text[:40]!r}")
+    return w, h

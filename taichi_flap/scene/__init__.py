@@ -1,0 +1,54 @@
+"""Scene files: YAML -> validated, frozen dataclasses of the solvers (engine.config.WingScene,
+butterfly.config.ButterflyScene), every error a SceneError that names the file, the key
+(dotted path) and what was expected. Degrees exist only here: angles are converted to radians
+on the way in. Knows nothing of Taichi.
+
+The package: scene_file.py reads a file safely into plain data; reader.py checks values and
+holds the limits; one module per model (wing_scene.py, butterfly_scene.py) and per block
+(vortex, camber, torsion, output and the trim's search: *_block.py). The dataclasses a scene
+becomes live with the solvers that run them, so that the solvers never import the loader.
+"""
+from __future__ import annotations
+
+from ..core.errors import SceneError
+from .butterfly_scene import parse_butterfly
+from .reader import Reader, read_yaml
+from .wing_scene import parse_wing
+
+__all__ = ["load", "merge", "parse", "read_yaml"]
+
+
+def load(path, overrides: dict | None = None):
+    """Read and validate a scene file. ``overrides`` is merged into the mapping first
+    (nested dicts merge), so tests and studies can shorten a shipped scene."""
+    data = read_yaml(path)
+    if overrides:
+        data = merge(data, overrides)
+    return parse(data, str(path))
+
+
+def merge(base: dict, overrides: dict) -> dict:
+    """``base`` with ``overrides`` merged in: nested mappings merge key by key, anything else
+    replaces. Neither argument is modified."""
+    out = dict(base)
+    for k, v in overrides.items():
+        out[k] = (merge(base[k], v) if isinstance(v, dict) and isinstance(base.get(k), dict)
+                  else v)
+    return out
+
+
+def parse(data: dict, file: str = "<scene>"):
+    """Validate a scene mapping (an engine.config.WingScene or a
+    butterfly.config.ButterflyScene); see docs/scenes.md
+    for every key and default."""
+    r = Reader(file)
+    model = r.choice(data, "model", ("wing", "butterfly"))
+    try:
+        if model == "butterfly":
+            return parse_butterfly(data, r)
+        return parse_wing(data, r)
+    except (OverflowError, ZeroDivisionError) as exc:
+        # a last resort for values each within its own limits whose combination overflows
+        # (e.g. wake.periods with a motion frequency of 1e-307): a scene error, not a crash
+        raise SceneError(file, "", "the values are too extreme to compute with "
+                                   f"({str(exc)[:80]})") from None

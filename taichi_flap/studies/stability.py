@@ -1,0 +1,98 @@
+"""The stability of a periodic flight: the Floquet multipliers of its period map, with the
+thorax's pitch and velocities (and a torsion wing's twist) as the map's state, released from
+the orbit's own wake (the scene's thorax.warmup_path); the Jacobian by central differences
+evaluated in parallel (studies/floquet.py), its eigenvalues and eigenvectors in the states'
+own scales.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+
+from ..scene.search_block import STATES
+from . import floquet
+from .period_map import UNITS, evaluate, feedforward_table
+
+def map_states(sc) -> tuple:
+    """The period map's state: (th_t, xd, zd, th_t_d), and the twist (e, e_d) of a torsion
+    wing. z and x are left out: shifting them with the wake is a symmetry (multiplier 1)."""
+    return STATES[1:] + (("e", "e_d") if sc.torsion is not None else ())
+
+
+def perturbed(sc, s) -> object:
+    """The scene sc released at the map state s (map_states(sc)), everything else kept: the
+    warm-up path (and so the wake at the release), the joints, the feedforward."""
+    th = (sc.thorax[0], sc.thorax[1], float(s[0]))
+    out = dataclasses.replace(sc, thorax=th, thorax_rates=(float(s[1]), float(s[2]),
+                                                           float(s[3])), periods=1)
+    if sc.torsion is not None:
+        # the warm-up keeps the orbit's twist: only the release jumps to s's
+        out = dataclasses.replace(out, torsion=dataclasses.replace(
+            sc.torsion, warmup_offset=sc.torsion.held_offset, initial_offset=float(s[4]),
+            initial_rate=float(s[5])))
+    return out
+
+
+def state_of(sc) -> np.ndarray:
+    s = [sc.thorax[2], *sc.thorax_rates]
+    if sc.torsion is not None:
+        s += [sc.torsion.initial_offset, sc.torsion.initial_rate]
+    return np.array(s, float)
+
+
+def map_steps(sc, fd: float) -> np.ndarray:
+    """Central-difference steps: fd of each state's scale (1 rad, c/T, c/T, 1/T; the twist
+    1 rad, 1/T)."""
+    c, T = sc.planform.mean_chord, sc.period
+    h = [1.0, c / T, c / T, 1.0 / T] + ([1.0, 1.0 / T] if sc.torsion is not None else [])
+    return fd * np.array(h)
+
+
+def multipliers_of(sc, executor, fd: float = 1e-3) -> dict:
+    """The Floquet multipliers of the orbit that scene sc flies (it must warm up on its own
+    path: thorax.warmup_path), as the summary.json block."""
+    if sc.warmup_path is None:
+        raise ValueError("the period map needs the orbit's own wake: a scene with "
+                         "thorax.warmup_path (what trim writes)")
+    threads = getattr(executor, "threads", None)
+    sc = dataclasses.replace(sc, periods=1, output=None)
+    if sc.torsion is not None and sc.torsion.feedforward == "rigid" and not sc.torsion.ff_table:
+        table = executor.submit(feedforward_table, (sc, threads)).result()
+        sc = dataclasses.replace(sc, torsion=dataclasses.replace(
+            sc.torsion, ff_table=table, ff_source="computed"))
+    names = map_states(sc)
+    s0 = state_of(sc)
+    steps = map_steps(sc, fd)
+
+    def end(out):
+        if out.get("error"):
+            raise RuntimeError(f"a perturbed flight failed: {out['error']}")
+        return np.array([out[f"end.{s}"] for s in names])
+
+    t0 = time.perf_counter()
+    M, _ = floquet.central_jacobian(executor, evaluate, lambda s: (perturbed(sc, s), threads),
+                                    end, s0, steps)
+    modes = floquet.multipliers(M, names, steps / fd)
+    return {"states": list(names), "units": [UNITS[s] for s in names],
+            "state": s0.tolist(), "steps": steps.tolist(), "fd_step": fd,
+            "jacobian": M.tolist(), "modes": modes,
+            "dominant": [m for m in modes if m["abs"] > 0.1],
+            "z": "multiplier 1: z with the wake is a symmetry (x too)",
+            "evaluations": 2 * len(names), "wall_s": round(time.perf_counter() - t0, 1)}
+
+
+def describe(block: dict) -> list[str]:
+    """Printable lines of a multipliers block; the eigenvectors' components in the states'
+    scales (map_steps), so that they compare."""
+    lines = []
+    scale = dict(zip(block["states"], np.array(block["steps"]) / block["fd_step"]))
+    for m in block["modes"]:
+        re_, im = m["mu"]
+        vec = ", ".join(f"{k} {math.hypot(*v) / scale[k]:.2f}" for k, v in m["vector"].items())
+        kind = "unstable" if m["unstable"] else "stable"
+        lines.append(f"mu = {re_:+.4f}{im:+.4f}j  |mu| = {m['abs']:.4f} ({kind}); "
+                     f"|eigenvector|: {vec}")
+    return lines
