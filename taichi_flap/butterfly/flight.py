@@ -9,16 +9,7 @@ lattice's commit, the integration and the record (butterfly/records.py), with th
 health checked at each closed period and the monitor (core/monitor.py) asked after every step.
 Knows nothing of files or of Taichi.
 
-Frames: the inertial frame I of butterfly/multibody.py (x forward, z up, y left) is also the
-aero frame: the vortex lattice solves the left wing (y >= 0) with images in y = 0, in a
-mainstream v_inf = (-U, 0, 0) (U = 0 in free flight: still air).
-
-Sensor (tethered): the force and moment the butterfly applies to the thorax mount, about the
-thorax centre of mass, with the weight removed: S = -(tau_cont1 - dV/dq1) = tau_air1 -
-(M12 qdd2 + h1_inertial) (eq. 4). The weight's moment is removed at every instant, not as a
-fixed tare: it varies by about 3 % of the mean M as the wings and abdomen move. L = S_z (up),
-D = -S_x (along the mainstream), M = S_th (head up). The aerodynamic part is tau_air1; the rest
-is inertial.
+Frames and the force sensor: butterfly/coupled.py.
 """
 from __future__ import annotations
 

@@ -107,34 +107,27 @@ def span(text: str) -> tuple[float, float]:
     return lo, hi
 
 
-def finite_float(text: str) -> float:
+def _number(text: str, ok, what: str) -> float:
+    """A finite float for which ok(v) holds; else the argument's one-line error."""
     try:
         v = float(text)
     except ValueError:
         v = math.nan
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"expected a number, got {text[:40]!r}")
+    if not (math.isfinite(v) and ok(v)):
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text[:40]!r}")
     return v
+
+
+def finite_float(text: str) -> float:
+    return _number(text, lambda v: True, "a number")
 
 
 def nonnegative_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        v = -1.0
-    if not (math.isfinite(v) and v >= 0):
-        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text[:40]!r}")
-    return v
+    return _number(text, lambda v: v >= 0, "a number >= 0")
 
 
 def positive_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        v = 0.0
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text[:40]!r}")
-    return v
+    return _number(text, lambda v: v > 0, "a number > 0")
 
 
 def size(text: str) -> tuple[int, int]:

@@ -2,7 +2,7 @@
 
 Owns what a snapshot holds, when a run takes one, and the files (written atomically as they
 are taken, so an interrupted run keeps the snapshots it took). Knows nothing of Taichi: the
-lattice's arrays come from ``aero.VortexLattice.lattice_state``.
+lattice's arrays come from ``engine.lattice.VortexLattice.lattice_state``.
 
 A snapshot of step n is the lattice that step's evaluation solved and loaded (wing rings,
 nascent row, wake), taken just before the step is committed, and the velocity with which

@@ -38,17 +38,23 @@ def merge(base: dict, overrides: dict) -> dict:
 
 
 def parse(data: dict, file: str = "<scene>"):
-    """Validate a scene mapping (an engine.config.WingScene or a
-    butterfly.config.ButterflyScene); see docs/scenes.md
-    for every key and default."""
+    """Validate a scene mapping into an engine.config.WingScene or a
+    butterfly.config.ButterflyScene; docs/scenes.md has every key and default."""
     r = Reader(file)
     model = r.choice(data, "model", ("wing", "butterfly"))
     try:
         if model == "butterfly":
-            return parse_butterfly(data, r)
+            return parse_butterfly(data, r, _rigid_scene)
         return parse_wing(data, r)
     except (OverflowError, ZeroDivisionError) as exc:
         # a last resort for values each within its own limits whose combination overflows
         # (e.g. wake.periods with a motion frequency of 1e-307): a scene error, not a crash
         raise SceneError(file, "", "the values are too extreme to compute with "
                                    f"({str(exc)[:80]})") from None
+
+
+def _rigid_scene(path):
+    """(raw, scene) of the scene file of a rigid run a torsion scene takes its feedforward
+    from (scene/torsion_block.py checks that it is a rigid butterfly run of the same flight)."""
+    raw = read_yaml(path)
+    return raw, parse(raw, str(path))

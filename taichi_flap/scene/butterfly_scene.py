@@ -10,8 +10,7 @@ import math
 from ..files.output_options import OutputOptions
 from .camber_block import camber_block
 from .output_block import output_block
-from .reader import (MAX_PANELS, MAX_STEPS, MAX_WAKE_VERTICES, Reader, fourier, read_yaml,
-                     scene_name)
+from .reader import MAX_PANELS, MAX_STEPS, MAX_WAKE_VERTICES, Reader, fourier, scene_name
 from .search_block import parse_search
 from .torsion_block import torsion_block
 from .vortex_block import vortex_model
@@ -41,7 +40,7 @@ BUTTERFLY_ROLLUPS = 200      # at most; see default_rollups
 PATH_HARMONICS = 40     # at most, in a warm-up path's series
 
 
-def parse_butterfly(data: dict, r: Reader):
+def parse_butterfly(data: dict, r: Reader, rigid_scene):
     from ..butterfly import preset as butterfly, multibody
     from ..butterfly.config import JOINTS, ButterflyScene
 
@@ -193,12 +192,3 @@ def warmup_path(r: Reader, th: dict, thorax: tuple, period: float):
                                              lo=-1e3, hi=1e3) for i, x in enumerate(v)))
         series.append(Fourier(0.0, parts[0], parts[1], period))
     return ThoraxPath(start, tuple(rates), tuple(series))
-
-
-def rigid_scene(path):
-    """(raw, scene) of a rigid run's scene file, for the torsion block's feedforward: the
-    scene None when the file is not a butterfly scene (SceneError when it is not valid)."""
-    raw = read_yaml(path)
-    if raw.get("model") != "butterfly":
-        return raw, None
-    return raw, parse_butterfly(raw, Reader(str(path)))

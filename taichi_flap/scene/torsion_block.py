@@ -27,7 +27,8 @@ def same_flight(sc, preset: str) -> dict:
 def torsion_block(r: Reader, data: dict, sc, preset: str, rigid_scene):
     """The torsion block (section 5.2) of the butterfly scene sc: a passive feathering joint
     of one wing. rigid_scene(path) -> (raw, scene): how a rigid run's scene file is read
-    (butterfly_scene.rigid_scene; passed in, since that module is the one that calls this)."""
+    (the package's own parse, handed down from scene/__init__.py: a module of the package
+    importing its __init__ would be a cycle)."""
     from ..butterfly import torsion as tmod
 
     t = r.section(data, "torsion", {"stiffness", "damping_ratio", "feedforward",

@@ -16,6 +16,7 @@ from ..scene.search_block import STATES
 from . import floquet
 from .period_map import UNITS, evaluate, feedforward_table
 
+
 def map_states(sc) -> tuple:
     """The period map's state: (th_t, xd, zd, th_t_d), and the twist (e, e_d) of a torsion
     wing. z and x are left out: shifting them with the wake is a symmetry (multiplier 1)."""
