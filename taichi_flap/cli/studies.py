@@ -87,8 +87,16 @@ release (pitch, xd, zd, pitch rate; with a torsion wing also the twist and its r
 state one period later, its Jacobian by central differences (2 x states flights, in
 parallel), and the eigenvalues with their eigenvectors. The scene must warm up on its own
 orbit (thorax.warmup_path, as trim writes it): each perturbed flight starts from the same
-wake, so the map perturbs the body alone. Exit status: 0 done; 1 a flight failed; 2 bad
-input.
+wake, so the map perturbs the body alone: the body block of the whole system's map.
+
+With --whole, also the whole system's dominant multipliers, body and wake: the state at the
+release holds the wake's lines relative to the thorax, their circulations, the roll-up's and
+the far sums' history (studies/full_state.py); its period map is differenced along a block
+of directions at a time (2 x --block flights an iteration, in parallel) and subspace
+iteration finds the leading modes, each classed as a flight or a wake mode by its body
+part. body_dominant_abs in the JSON is the largest |mu| among the flight modes. These
+flights sum the roll-up in double precision by the direct sum. Exit status: 0 done; 1 a
+flight failed; 2 bad input.
 """
 
 
@@ -261,6 +269,14 @@ def add_floquet(sub) -> None:
                     help="evaluate on an existing Dask distributed cluster instead")
     fq.add_argument("-o", "--out", metavar="FILE.json",
                     help="write the multipliers there (default: print only)")
+    fq.add_argument("--whole", action="store_true",
+                    help="also the whole system's (body and wake) dominant multipliers")
+    fq.add_argument("--block", type=positive_int, default=8, metavar="K",
+                    help="--whole: directions differenced at once (default 8)")
+    fq.add_argument("--iterations", type=positive_int, default=30, metavar="N",
+                    help="--whole: subspace iterations at most (default 30)")
+    fq.add_argument("--whole-step", type=positive_float, default=1e-6, metavar="H",
+                    help="--whole: the difference step in the state's scales (default 1e-6)")
 
 
 def floquet(args) -> int:
@@ -291,6 +307,19 @@ def floquet(args) -> int:
         return 2
     try:
         block = stability.multipliers_of(sc, executor, args.fd_step)
+        block["map"] = "body block: the body's state from the orbit's wake (the wake unperturbed)"
+        block["body_dominant_abs"] = max(m["abs"] for m in block["modes"])
+        if args.whole:
+            from ..studies import full_state
+
+            def shown(it, mu, res):
+                lead = ", ".join(f"{abs(m):.4g}" for m in mu[:4])
+                print(f"  whole system, iteration {it}: |mu| {lead}", file=sys.stderr)
+
+            block["whole_system"] = full_state.multipliers(
+                args.scene, executor, over or None, args.block, args.whole_step,
+                args.iterations, progress=shown)
+            block["body_dominant_abs"] = block["whole_system"]["body_dominant_abs"]
     except KeyboardInterrupt:
         executor.close(cancel=True)
         return 130
@@ -310,4 +339,16 @@ def floquet(args) -> int:
           f"{block['wall_s']:.0f} s):")
     for line in stability.describe(block):
         print("  " + line)
+    if args.whole:
+        w = block["whole_system"]
+        print(f"the whole system's ({w['state_size']} states) dominant multipliers "
+              f"({w['flights']} flights, {w['iterations']} iterations, {w['wall_s']:.0f} s):")
+        for m in w["modes"]:
+            re_, im = m["mu"]
+            print(f"  mu = {re_:+.4f}{im:+.4f}j  |mu| = {m['abs']:.4f} ({m['kind']} mode, "
+                  f"body part {m['body_part']:.3f}, residual {m['residual']:.2g})")
+        flight = block["body_dominant_abs"]
+        print(f"  largest |mu| of a flight mode: {flight:.4f}" if flight is not None else
+              f"  no flight mode among the {len(w['modes'])} leading ones (all wake modes): "
+              "a larger --block reaches further")
     return 0
