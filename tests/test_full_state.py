@@ -93,7 +93,8 @@ def test_floquet_whole_reports_both_maps_and_the_largest_flight_mode(tmp_path, c
     absolute = [m["abs"] for m in whole["modes"]]
     assert absolute == sorted(absolute, reverse=True)
     for m in whole["modes"]:
-        assert m["kind"] == ("flight" if m["body_part"] > fs.BODY_DOMINANT else "wake")
+        assert m["kind"] == ("flight" if m["body_part_primary"] > fs.BODY_DOMINANT else "wake")
+        assert m["body_part"] <= m["body_part_primary"] <= 1.0
         assert sum(m["parts"].values()) + m["body_part"] == pytest.approx(1.0)
     flight = [m["abs"] for m in whole["modes"] if m["kind"] == "flight"]
     assert doc["body_dominant_abs"] == (max(flight) if flight else None)

@@ -29,7 +29,10 @@ acts on a direction v as (P(s + h v) - P(s - h v)) / (2 h), two flights; a block
 directions is 2 k flights, run at once on the study runner's executor. Subspace iteration
 with Rayleigh-Ritz gives the dominant multipliers and their vectors; each vector's body
 part (the fraction of its norm in the body's states) says whether it is a flight mode or a
-mode of the wake's sheet that hardly moves the body.
+mode of the wake's sheet that hardly moves the body. The class is judged on the primary
+states (body, lines, circulations): the stored velocities are functions of earlier positions
+through the wake's steep gradients (some 150 per second in the orbit's wake), and they would
+dominate any vector's norm.
 """
 from __future__ import annotations
 
@@ -48,7 +51,9 @@ WAKE = (("vl.wake_lines", "length"), ("vl.wake_gamma", "circulation"),
 BODY = (("q", mb.TH_T, "angle"), ("qd", mb.X, "speed"), ("qd", mb.Z, "speed"),
         ("qd", mb.TH_T, "rate"))
 TORSION = (("q", mb.TH, "angle"), ("qd", mb.TH, "rate"))
-BODY_DOMINANT = 0.5          # a mode whose body part holds more of its norm is a flight mode
+# a mode whose body part holds more of its primary states' norm is a flight mode
+BODY_DOMINANT = 0.5
+PRIMARY = ("wake_lines", "wake_gamma", "gamma_prev")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -237,9 +242,14 @@ def multipliers(path: str, executor, overrides: dict | None = None, k: int = 8,
         body = float(np.sum(np.abs(x[:lay.n_body]) ** 2) / total)
         parts = {key[len("vl."):]: float(np.sum(np.abs(x[sl]) ** 2) / total)
                  for key, _, _, sl in lay.wake}
+        # the stored velocities and sums are functions of earlier positions and circulations
+        # through the wake's steep gradients, so they dominate any vector's norm: the class is
+        # judged on the primary states, the body's, the lines' and their circulations
+        primary = body + sum(parts[k] for k in PRIMARY)
         modes.append({"mu": [float(mu[i].real), float(mu[i].imag)], "abs": float(abs(mu[i])),
                       "unstable": bool(abs(mu[i]) > 1.0), "body_part": body,
-                      "kind": "flight" if body > BODY_DOMINANT else "wake",
+                      "body_part_primary": body / primary if primary > 0 else 0.0,
+                      "kind": "flight" if body / primary > BODY_DOMINANT else "wake",
                       "residual": float(res[i]), "parts": parts})
     flight_modes = [m["abs"] for m in modes if m["kind"] == "flight"]
     miss = fixed - s0
