@@ -1,0 +1,98 @@
+"""How long the body block's multipliers describe the flight (issue 27, item 3, begun): fly
++-delta along the body block's leading eigenvector, split the response into its odd
+(linear) and even (second-order) parts, and compare the odd part with M^n delta.
+
+    python tools/linear_window.py [--delta 1e-4] [--periods 4] [--workers 2]
+
+Everything in double precision with the direct sum (the roll-up's mixed precision would put
+its own 1e-5-deg noise into the differences). First the body block M of
+scenes/periodic_flight.yaml (studies/stability.py: central differences with steps 1e-3 of
+each state's scale, 8 flights); then three flights of --periods periods released at the
+orbit's state s0 and at s0 +- delta Re(v) (v the leading eigenvector, in the states' units,
+normalised in their scales). At the end of period n the states' departures from the
+reference give odd_n = (p - m) / 2 and even_n = (p + m) / 2 - ref, in the states' scales;
+the prediction is M^n delta Re(v). Printed per period: |odd|, |M^n delta Re(v)|, their
+relative difference, |even| and the ratio even / odd.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = ROOT / "scenes" / "periodic_flight.yaml"
+DOUBLE = {"wake": {"rollup_precision": "double", "method": "direct"}}
+
+
+def fly(job) -> list:
+    """A worker's flight: (map state s, periods, threads) -> the map state at the end of
+    every period (studies/stability.map_states)."""
+    s, periods, threads = job
+    from taichi_flap.studies import runner
+
+    runner.set_threads(threads)
+    from taichi_flap import scene
+    from taichi_flap.butterfly import flight
+    from taichi_flap.core import runtime
+    from taichi_flap.studies import stability
+
+    sc = scene.load(SCENE, DOUBLE)
+    runtime.ensure(sc.arch, quiet=True)
+    sc = dataclasses.replace(stability.perturbed(sc, s), periods=periods)
+    res = flight.run(sc)
+    cols = {c: i for i, c in enumerate(res.columns)}
+    m = sc.steps_per_period
+    return [[float(res.table[k * m, cols[c]]) for c in ("th_t", "xd", "zd", "th_t_d")]
+            for k in range(1, periods + 1) if k * m < res.table.shape[0]]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--delta", type=float, default=1e-4,
+                    help="the perturbation, a fraction of the states' scales")
+    ap.add_argument("--periods", type=int, default=4)
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args(argv)
+    sys.path.insert(0, str(ROOT))
+    from taichi_flap import scene
+    from taichi_flap.studies import runner, stability
+
+    sc = scene.load(SCENE, DOUBLE)
+    ex = runner.executor_for(args.workers)
+    block = stability.multipliers_of(sc, ex, 1e-3)
+    M = np.array(block["jacobian"])
+    scale = np.array(block["steps"]) / block["fd_step"]          # the states' scales
+    lead = block["modes"][0]
+    v = np.array([complex(*lead["vector"][k]) for k in block["states"]])
+    d0 = args.delta * np.real(v) / np.linalg.norm(np.real(v) / scale)
+    s0 = np.array(block["state"])
+    threads = getattr(ex, "threads", None)
+    jobs = [(s0, args.periods, threads), (s0 + d0, args.periods, threads),
+            (s0 - d0, args.periods, threads)]
+    futures = [ex.submit(fly, j) for j in jobs]
+    for _ in ex.as_completed(futures):
+        pass
+    ref, plus, minus = (np.array(f.result()) for f in futures)
+    ex.close()
+    mus = ", ".join(f"{m['abs']:.4f}" for m in block["modes"])
+    print(f"body block: |mu| {mus}; delta {args.delta:g} of the scales along Re(v) of "
+          f"|mu| = {lead['abs']:.4f}")
+    print(" n   |odd|        |M^n d|      odd vs M^n d   |even|       even / odd")
+    pred = d0.copy()
+    for n in range(len(ref)):
+        pred = M @ pred
+        odd = 0.5 * (plus[n] - minus[n]) / scale
+        even = (0.5 * (plus[n] + minus[n]) - ref[n]) / scale
+        p = pred / scale
+        print(f"{n + 1:2d}  {np.linalg.norm(odd):11.4e}  {np.linalg.norm(p):11.4e}  "
+              f"{np.linalg.norm(odd - p) / np.linalg.norm(p):12.3f}   "
+              f"{np.linalg.norm(even):11.4e}  {np.linalg.norm(even) / np.linalg.norm(odd):10.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
