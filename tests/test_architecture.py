@@ -68,9 +68,14 @@ def test_every_module_is_in_a_layer():
     assert {layer(m) for m in SOURCES} <= set(LAYERS)
 
 
+def _upward() -> list[str]:
+    """Every import of GRAPH that runs up the layers."""
+    return sorted(f"{m} -> {t} ({layer(m)} -> {layer(t)})" for m, ts in GRAPH.items()
+                  for t in ts if LAYERS.index(layer(t)) > LAYERS.index(layer(m)))
+
+
 def test_every_import_runs_down_the_layers():
-    upward = sorted(f"{m} -> {t} ({layer(m)} -> {layer(t)})" for m, ts in GRAPH.items()
-                    for t in ts if LAYERS.index(layer(t)) > LAYERS.index(layer(m)))
+    upward = _upward()
     assert not upward, "imports that run upward:\n" + "\n".join(upward)
 
 
@@ -115,7 +120,7 @@ def test_the_walk_sees_a_cycle_and_an_upward_import(monkeypatch):
     monkeypatch.setitem(GRAPH, "taichi_flap.scene", GRAPH["taichi_flap.scene"]
                         | {"taichi_flap.engine.wing"})
     assert _cycle() is not None
-    assert LAYERS.index(layer("taichi_flap.scene")) > LAYERS.index(layer("taichi_flap.engine"))
+    assert _upward() == ["taichi_flap.engine.wing -> taichi_flap.scene (engine -> scene)"]
 
 
 def _has_reason(doc: str | None) -> bool:

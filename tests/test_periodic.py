@@ -4,7 +4,6 @@ released thorax, the release of a perturbed state without an impulse, eq. (6)'s 
 term against the energy balance, the search block's errors, the search's parallel and
 serial evaluations, and the shipped periodic scene."""
 import copy
-import math
 
 import numpy as np
 import pytest

@@ -57,13 +57,6 @@ STUDIES = {
 AMPLITUDES = (1e-12, 1e-9, 1e-6, 1e-3)
 
 
-def merge(a: dict, b: dict) -> dict:
-    out = dict(a)
-    for k, v in b.items():
-        out[k] = merge(a[k], v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
-    return out
-
-
 def fly(job) -> dict:
     """A worker's flight: (overrides, pitch offset at the release in rad, periods, threads)
     -> the state (th_t, xd, zd, th_t_d) at the end of every period, the wall time."""
@@ -75,7 +68,7 @@ def fly(job) -> dict:
     from taichi_flap.butterfly import flight
     from taichi_flap.core import runtime
 
-    sc = scene.load(SCENE, merge(overrides, {"time": {"periods": periods}}))
+    sc = scene.load(SCENE, scene.merge(overrides, {"time": {"periods": periods}}))
     runtime.ensure(sc.arch, quiet=True)
     if eps:
         th = (sc.thorax[0], sc.thorax[1], sc.thorax[2] + eps)
@@ -111,6 +104,7 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT))
+    from taichi_flap.scene import merge
     from taichi_flap.studies import runner
 
     chosen = args.only or list(STUDIES) + ["amplitude", "precision"]

@@ -313,8 +313,8 @@ def _lost_worker(exc: BaseException) -> bool:
 
 
 def digest(obj) -> str:
-    """A short sha256 of a JSON-able object (keys sorted; runner.scene_digest's)."""
-    from .runner import scene_digest
+    """A short sha256 of a JSON-able object (keys sorted; files/run_folder.scene_digest's)."""
+    from ..files.run_folder import scene_digest
 
     return scene_digest(obj)[:16]
 
