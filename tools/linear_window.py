@@ -11,13 +11,13 @@ each state's scale, 8 flights); then three flights of --periods periods released
 orbit's state s0 and at s0 +- delta Re(v) (v the leading eigenvector, in the states' units,
 normalised in their scales). At the end of period n the states' departures from the
 reference give odd_n = (p - m) / 2 and even_n = (p + m) / 2 - ref, in the states' scales;
-the prediction is M^n delta Re(v). Printed per period: |odd|, |M^n delta Re(v)|, their
+the prediction is M^n delta Re(v). The three flights resume from the release, the warm-up
+flown once (studies/stability.release_of). Printed per period: |odd|, |M^n delta Re(v)|, their
 relative difference, |even| and the ratio even / odd.
 """
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 from pathlib import Path
 
@@ -26,28 +26,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "scenes" / "periodic_flight.yaml"
 DOUBLE = {"wake": {"rollup_precision": "double", "method": "direct"}}
-
-
-def fly(job) -> list:
-    """A worker's flight: (map state s, periods, threads) -> the map state at the end of
-    every period (studies/stability.map_states)."""
-    s, periods, threads = job
-    from taichi_flap.studies import runner
-
-    runner.set_threads(threads)
-    from taichi_flap import scene
-    from taichi_flap.butterfly import flight
-    from taichi_flap.core import runtime
-    from taichi_flap.studies import stability
-
-    sc = scene.load(SCENE, DOUBLE)
-    runtime.ensure(sc.arch, quiet=True)
-    sc = dataclasses.replace(stability.perturbed(sc, s), periods=periods)
-    res = flight.run(sc)
-    cols = {c: i for i, c in enumerate(res.columns)}
-    m = sc.steps_per_period
-    return [[float(res.table[k * m, cols[c]]) for c in ("th_t", "xd", "zd", "th_t_d")]
-            for k in range(1, periods + 1) if k * m < res.table.shape[0]]
 
 
 def main(argv=None) -> int:
@@ -69,11 +47,10 @@ def main(argv=None) -> int:
     lead = block["modes"][0]
     v = np.array([complex(*lead["vector"][k]) for k in block["states"]])
     d0 = args.delta * np.real(v) / np.linalg.norm(np.real(v) / scale)
-    s0 = np.array(block["state"])
+    sc, template, s0 = stability.release_of(sc, ex)
     threads = getattr(ex, "threads", None)
-    jobs = [(s0, args.periods, threads), (s0 + d0, args.periods, threads),
-            (s0 - d0, args.periods, threads)]
-    futures = [ex.submit(fly, j) for j in jobs]
+    futures = [ex.submit(stability.resumed_states, (sc, template, s, args.periods, threads))
+               for s in (s0, s0 + d0, s0 - d0)]
     for _ in ex.as_completed(futures):
         pass
     ref, plus, minus = (np.array(f.result()) for f in futures)

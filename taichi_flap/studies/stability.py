@@ -13,8 +13,8 @@ import time
 import numpy as np
 
 from ..scene.search_block import STATES
-from . import floquet
-from .period_map import UNITS, evaluate, feedforward_table
+from . import floquet, runner
+from .period_map import UNITS, feedforward_table
 
 
 def map_states(sc) -> tuple:
@@ -52,30 +52,101 @@ def map_steps(sc, fd: float) -> np.ndarray:
     return fd * np.array(h)
 
 
-def multipliers_of(sc, executor, fd: float = 1e-3) -> dict:
-    """The Floquet multipliers of the orbit that scene sc flies (it must warm up on its own
-    path: thorax.warmup_path), as the summary.json block."""
-    if sc.warmup_path is None:
-        raise ValueError("the period map needs the orbit's own wake: a scene with "
-                         "thorax.warmup_path (what trim writes)")
+def body_entries(sc) -> tuple:
+    """Where the map state sits in the loop's checkpoint (studies/full_state.py's layout):
+    (array, index) of th_t, xd, zd, th_t_d, and a torsion wing's twist e and its rate (the
+    loop's feathering coordinate is the twist)."""
+    from . import full_state
+
+    rows = full_state.BODY + (full_state.TORSION if sc.torsion is not None else ())
+    return tuple((arr, i) for arr, i, _ in rows)
+
+
+def _threads(threads, sc):
+    runner.set_threads(threads)
+    from ..core import runtime
+
+    runtime.ensure(sc.arch, quiet=True)
+
+
+def warmup_checkpoint(job) -> dict:
+    """A worker: the loop's checkpoint at the release, after the last warm-up step, of the
+    scene sc = job[0] (threads = job[1]). The warm-up does not depend on the state released
+    (perturbed keeps it), so every perturbed flight can resume from this one."""
+    sc, threads = job
+    _threads(threads, sc)
+    from ..butterfly import flight
+
+    got, calls = {}, [0]
+
+    def monitor(rows, table, partial, state):
+        calls[0] += 1                        # the k-th call follows step k - 1
+        if calls[0] == sc.warmup_periods * sc.steps_per_period:
+            got["state"] = state()
+            return True
+        return False
+
+    res = flight.run(dataclasses.replace(sc, output=None), monitor=monitor)
+    if "state" not in got:
+        raise RuntimeError(f"the warm-up stopped before the release: {res.error}")
+    return got["state"]
+
+
+def resumed_states(job) -> list:
+    """A worker: the flight released at the map state s (perturbed), resumed from the release
+    checkpoint ``template`` and flown ``periods`` periods; the map state at the end of each,
+    (periods, k). job = (scene, template, s, periods, threads)."""
+    sc, template, s, periods, threads = job
+    _threads(threads, sc)
+    from ..butterfly import flight
+
+    entries, m, got = body_entries(sc), sc.steps_per_period, []
+
+    def monitor(rows, table, partial, state):
+        if rows > 0 and rows % m == 0:       # the loop's state is then at t = rows dt
+            st = state()
+            got.append([float(st["loop." + arr][i]) for arr, i in entries])
+        return len(got) >= periods
+
+    sc = dataclasses.replace(perturbed(sc, s), periods=periods + 1, output=None)
+    res = flight.run(sc, monitor=monitor, resume=template)
+    if len(got) < periods:
+        raise RuntimeError(f"a perturbed flight stopped after {len(got)} of {periods} "
+                           f"periods: {res.error}")
+    return got
+
+
+def release_of(sc, executor) -> tuple:
+    """(the scene, with a torsion wing's rigid feedforward computed once; the checkpoint at
+    its release; the map state released, (k,)): what every perturbed flight resumes from."""
     threads = getattr(executor, "threads", None)
-    sc = dataclasses.replace(sc, periods=1, output=None)
+    sc = dataclasses.replace(sc, output=None)
     if sc.torsion is not None and sc.torsion.feedforward == "rigid" and not sc.torsion.ff_table:
         table = executor.submit(feedforward_table, (sc, threads)).result()
         sc = dataclasses.replace(sc, torsion=dataclasses.replace(
             sc.torsion, ff_table=table, ff_source="computed"))
-    names = map_states(sc)
     s0 = state_of(sc)
-    steps = map_steps(sc, fd)
+    template = executor.submit(warmup_checkpoint, (perturbed(sc, s0), threads)).result()
+    return sc, template, s0
 
-    def end(out):
-        if out.get("error"):
-            raise RuntimeError(f"a perturbed flight failed: {out['error']}")
-        return np.array([out[f"end.{s}"] for s in names])
 
+def multipliers_of(sc, executor, fd: float = 1e-3) -> dict:
+    """The Floquet multipliers of the orbit that scene sc flies (it must warm up on its own
+    path: thorax.warmup_path), as the summary.json block: the body block of the period map
+    at the release. The warm-up is flown once (warmup_checkpoint); each of the 2k perturbed
+    flights resumes from its end, released at its own state, for one period, so every one
+    starts from the orbit's own wake."""
+    if sc.warmup_path is None:
+        raise ValueError("the period map needs the orbit's own wake: a scene with "
+                         "thorax.warmup_path (what trim writes)")
+    threads = getattr(executor, "threads", None)
     t0 = time.perf_counter()
-    M, _ = floquet.central_jacobian(executor, evaluate, lambda s: (perturbed(sc, s), threads),
-                                    end, s0, steps)
+    sc, template, s0 = release_of(sc, executor)
+    names = map_states(sc)
+    steps = map_steps(sc, fd)
+    M, _ = floquet.central_jacobian(executor, resumed_states,
+                                    lambda s: (sc, template, s, 1, threads),
+                                    lambda out: np.array(out[0]), s0, steps)
     modes = floquet.multipliers(M, names, steps / fd)
     return {"states": list(names), "units": [UNITS[s] for s in names],
             "state": s0.tolist(), "steps": steps.tolist(), "fd_step": fd,
