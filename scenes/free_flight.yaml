@@ -53,6 +53,6 @@ search:
            eta.cos1: [-20.0, 20.0]}
   thorax: {pitch_deg: [-40.0, 80.0], xd: [0.2, 3.0], zd: [-1.5, 1.5],
            pitch_rate_deg: [-3000.0, 3000.0]}
+  # each stage of a round (the initial state alone, then every parameter) at most
   evaluations: 100
-  # one periodic round: its best starts the second trim (scenes/periodic_flight_stage1.yaml)
-  rounds: 1
+  rounds: 3

@@ -4,6 +4,7 @@ released thorax, the release of a perturbed state without an impulse, eq. (6)'s 
 term against the energy balance, the search block's errors, the search's parallel and
 serial evaluations, and the shipped periodic scene."""
 import copy
+import csv
 
 import numpy as np
 import pytest
@@ -192,3 +193,32 @@ def test_floquet_needs_a_scene_that_warms_up_on_its_orbit(capsys):
     assert cli.main(["floquet", str(FREE), "--workers", "1"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "warmup_path" in err
+
+
+def test_a_round_moves_the_initial_state_alone_before_every_parameter(tmp_path):
+    """A periodic round's two stages (studies/periodic.py): the first least squares holds the
+    joints at their start and moves only the initial thorax state, and lowers J; the second
+    frees every parameter and starts from the first's best."""
+    from taichi_flap.studies import periodic
+
+    raw = small_raw(joints={"th.mean": [-20.0, 30.0]},
+                    thorax={"pitch_deg": [-40.0, 80.0], "pitch_rate_deg": [-3000.0, 3000.0]},
+                    evaluations=6, rounds=1, held_trim=False)
+    path = tmp_path / "t.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    summary = periodic.search(str(path), tmp_path / "o", runner.InProcess())
+    stages = summary["rounds"][0]["stages"]
+    assert [st["free"] for st in stages] == ["initial state", "every parameter"]
+    with open(tmp_path / "o" / periodic.STATE_LOG) as fh:
+        first = list(csv.DictReader(fh))
+    with open(tmp_path / "o" / trim.LOG) as fh:
+        second = list(csv.DictReader(fh))
+    assert not any(k.startswith("th.") for k in first[0])          # only the state moves
+    J = [float(r["J"]) for r in first]
+    assert min(J) < J[0]                                            # the state alone helps
+    best = first[int(np.argmin(J))]
+    for key in ("thorax.pitch_deg", "thorax.pitch_rate_deg"):
+        assert float(second[0][key]) == pytest.approx(float(best[key]), rel=1e-12)
+    start_th = raw["kinematics"]["joints"]["th"]["mean"]
+    assert float(second[0]["th.mean"]) == pytest.approx(start_th, rel=1e-12)
+    assert float(second[0]["J"]) == pytest.approx(min(J), rel=1e-12)

@@ -39,6 +39,7 @@ matches the path warmed up on (within the periodicity tolerances) or at search.r
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from pathlib import Path
@@ -146,6 +147,59 @@ def _held_trim(raw, spec, w0, file, base, executor, outdir, threads, progress,
     return full(res.w)
 
 
+STATE_LOG = "state_trim.csv"
+
+
+def _periodic_round(raw, spec, w, job, cost, log, k, path, executor, outdir, progress):
+    """One periodic round in two stages, each a least squares of eq. (6) from the best so
+    far: first the initial thorax state alone (the joints fixed: a few Newton steps of
+    pitch, xd, zd and the pitch rate, which bring the flight near an orbit of those joints),
+    then, unless that already closed every residual within STOP_FRACTION of its tolerance,
+    every parameter. A single least squares over all parameters from the held trim stalls
+    (docs/periodic.md): its linear model fails before the pitch closes. Returns (the best
+    Outcome, with w the whole parameter vector; the stages' records)."""
+    lower, upper = spec.bounds
+    state = [i for i, n in enumerate(spec.names) if n.startswith("thorax.")]
+    stages, res = [], None
+    converged = lambda out: within(out, STOP_FRACTION)
+    if state and len(state) < len(spec.names):
+        fixed = np.array(w, float)
+
+        def full(sub):
+            v = fixed.copy()
+            v[state] = sub
+            return v
+
+        names = tuple(spec.names[i] for i in state)
+        prob = trim.Problem(names, lower[state], upper[state], fixed[state],
+                            lambda sub: job(full(sub)), evaluate, cost.residuals,
+                            len(STATES) + 1, OUTPUTS, spec.fd_step, converged)
+        slog = trim.Log(outdir / STATE_LOG, names, OUTPUTS, _signature(raw, spec))
+        # the joints it holds are part of what its evaluations depend on
+        shown = None if progress is None else (
+            lambda line: progress(line.replace(f"round {k}", f"round {k} (initial state)", 1)))
+        srch = trim.Search(prob, executor, slog, k, shown,
+                           warmup=trim.digest([path, fixed.tolist()]))
+        res = srch.run(prob.u(fixed[state]), spec.evaluations)
+        res = dataclasses.replace(res, w=full(res.w))
+        stages.append(_stage("initial state", res))
+        if converged(res.best.outputs):
+            return res, stages
+        w = res.w
+    prob = trim.Problem(spec.names, lower, upper, np.asarray(w, float), job, evaluate,
+                        cost.residuals, len(STATES) + 1, OUTPUTS, spec.fd_step, converged)
+    srch = trim.Search(prob, executor, log, k, progress, warmup=trim.digest(path))
+    every = srch.run(prob.u(w), spec.evaluations)
+    stages.append(_stage("every parameter", every))
+    return (every if res is None or every.J <= res.J else res), stages
+
+
+def _stage(free: str, res) -> dict:
+    return {"free": free, "J": res.J, "iterations": res.iterations,
+            "evaluations": res.evaluations, "from_log": res.resumed, "status": res.status,
+            "history": res.history}
+
+
 def _path_mismatch(path, t, q) -> dict:
     """max over the flown period of |flown - path| for x, z (m) and pitch (rad)."""
     err = np.zeros(3)
@@ -183,11 +237,8 @@ def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
         def job(wv, path=path):
             return _job(scene_with(raw, spec, wv, path), str(scene_path), threads)
 
-        prob = trim.Problem(spec.names, lower, upper, w0, job, evaluate, cost.residuals,
-                            len(STATES) + 1, OUTPUTS, spec.fd_step,
-                            lambda out: within(out, STOP_FRACTION))
-        srch = trim.Search(prob, executor, log, k, progress, warmup=trim.digest(path))
-        res = srch.run(prob.u(w), spec.evaluations)
+        res, stages = _periodic_round(raw, spec, w, job, cost, log, k, path, executor,
+                                      outdir, progress)
         w, best = res.w, res
         # fly the best again, whole, for the record and the next round's warm-up path
         folder = outdir / f"round_{k}"
@@ -201,10 +252,13 @@ def search(scene_path: str, outdir: Path, executor, progress=None) -> dict:
         q = np.stack([table[:m + 1, idx[c]] for c in ("x", "z", "th_t")])
         flown = trajectory.fit_path(tq, q, base.period, PATH_HARMONICS)
         mismatch = _path_mismatch(best_job[0].warmup_path, tq, q)
-        rounds.append({"round": k, "J": res.J, "iterations": res.iterations,
-                       "evaluations": res.evaluations, "from_log": res.resumed,
+        rounds.append({"round": k, "J": res.J,
+                       "iterations": sum(st["iterations"] for st in stages),
+                       "evaluations": sum(st["evaluations"] for st in stages),
+                       "from_log": sum(st["from_log"] for st in stages),
                        "status": res.status, "warmup": _warmup_name(path, k),
-                       "path_mismatch": mismatch, "history": res.history})
+                       "stages": stages, "path_mismatch": mismatch,
+                       "history": [J for st in stages for J in st["history"]]})
         if progress:
             progress(f"round {k}: J = {res.J:.4e} after {res.iterations} iterations; the "
                      f"path flown is {mismatch['z'] * 1e3:.2f} mm, "
