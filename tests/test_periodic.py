@@ -195,18 +195,29 @@ def test_floquet_needs_a_scene_that_warms_up_on_its_orbit(capsys):
     assert len(err.splitlines()) == 1 and "warmup_path" in err
 
 
-def test_a_round_moves_the_initial_state_alone_before_every_parameter(tmp_path):
+def test_a_round_moves_the_initial_state_alone_before_every_parameter(tmp_path, monkeypatch):
     """A periodic round's two stages (studies/periodic.py): the first least squares holds the
     joints at their start and moves only the initial thorax state, and lowers J; the second
-    frees every parameter and starts from the first's best."""
+    frees every parameter and starts from the first's best, whose J it finds again bitwise
+    (the first stage's flights resume from one shared warm-up)."""
     from taichi_flap.studies import periodic
 
     raw = small_raw(joints={"th.mean": [-20.0, 30.0]},
                     thorax={"pitch_deg": [-40.0, 80.0], "pitch_rate_deg": [-3000.0, 3000.0]},
                     evaluations=6, rounds=1, held_trim=False)
+    # a warm-up path of its own, so the first stage flies it once and resumes each flight
+    # at the release: the second stage's first evaluation, the same point flown whole, agrees
+    raw["thorax"]["warmup_path"] = {"start": {"x": 0.0, "z": 0.0, "pitch_deg": 20.0},
+                                    "x": {"rate": raw["thorax"]["xd"]}, "z": {"rate": 0.0},
+                                    "pitch_deg": {"rate": 0.0}}
     path = tmp_path / "t.yaml"
     path.write_text(yaml.safe_dump(raw))
+    warmups = []
+    real = periodic.stability.warmup_checkpoint
+    monkeypatch.setattr(periodic.stability, "warmup_checkpoint",
+                        lambda job: warmups.append(1) or real(job))
     summary = periodic.search(str(path), tmp_path / "o", runner.InProcess())
+    assert warmups == [1]                                   # the first stage's one warm-up
     stages = summary["rounds"][0]["stages"]
     assert [st["free"] for st in stages] == ["initial state", "every parameter"]
     with open(tmp_path / "o" / periodic.STATE_LOG) as fh:
@@ -221,4 +232,4 @@ def test_a_round_moves_the_initial_state_alone_before_every_parameter(tmp_path):
         assert float(second[0][key]) == pytest.approx(float(best[key]), rel=1e-12)
     start_th = raw["kinematics"]["joints"]["th"]["mean"]
     assert float(second[0]["th.mean"]) == pytest.approx(start_th, rel=1e-12)
-    assert float(second[0]["J"]) == pytest.approx(min(J), rel=1e-12)
+    assert float(second[0]["J"]) == min(J)

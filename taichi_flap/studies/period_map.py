@@ -79,8 +79,10 @@ def path_mapping(p) -> dict:
 # ----------------------------------------------------------------------- in the workers
 def flight_of(job, hold: bool = False):
     """Fly a job's scene in this worker: (the run, None), or (None, the error's outputs).
-    job: (scene, Taichi threads or None), or (None, the message of an invalid scene)."""
-    sc, threads = job
+    job: (scene, Taichi threads or None), or (None, the message of an invalid scene), or
+    (scene, threads, the loop's checkpoint at the release of a scene with the same warm-up:
+    the flight resumes there, bitwise the flight that warms up itself)."""
+    sc, threads, *release = job
     if sc is None:                    # the parameters made an invalid scene (_job)
         return None, {"error": threads}
     runner.set_threads(threads)
@@ -88,7 +90,7 @@ def flight_of(job, hold: bool = False):
     from ..core import runtime
 
     runtime.ensure(sc.arch, quiet=True)
-    run = flight.run(sc, hold=hold)
+    run = flight.run(sc, hold=hold, resume=release[0] if release else None)
     if run.error is not None or run.table.shape[0] < sc.steps_per_period + 1:
         return None, {"error": run.error or "the flight stopped early"}
     return run, None
@@ -98,7 +100,7 @@ def evaluate(job) -> dict:
     """One evaluation (a worker runs it): fly the scene's warm-up and its recorded periods;
     the thorax state at the release ("start.<state>") and one period later ("end.<state>"),
     SI, with the twist e, e_d of a torsion wing, and the energy terms of the period (J):
-    W_joints, delta_E, loss = W_joints - delta_E. job: (scene, Taichi threads or None)."""
+    W_joints, delta_E, loss = W_joints - delta_E. job: flight_of's."""
     run, failed = flight_of(job)
     if failed:
         return failed

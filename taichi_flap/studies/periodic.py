@@ -47,7 +47,7 @@ from pathlib import Path
 import numpy as np
 
 from ..scene.search_block import STATES, SearchSpec, parse_search, start_values
-from . import trim
+from . import stability, trim
 from .period_map import (HELD_OUTPUTS, OUTPUTS, TOLERANCE, TRANSLATE, UNITS, Cost,
                          evaluate, evaluate_held, fly, path_mapping, scene_with, within)
 
@@ -170,9 +170,26 @@ def _periodic_round(raw, spec, w, job, cost, log, k, path, executor, outdir, pro
             v[state] = sub
             return v
 
+        # the joints fixed and the warm-up on a path that the initial state does not move
+        # (not TRANSLATE, which follows xd and the pitch, nor a path that starts at the
+        # thorax's state), every evaluation warms up alike: the warm-up is flown once and
+        # each flight resumes at its release (period_map.flight_of), a third of the cost
+        sc0, threads = job(fixed)
+        other = fixed.copy()
+        other[state] = np.where(fixed[state] == lower[state], upper[state], lower[state])
+        sc1, _ = job(other)
+        shared = sc0 is not None and sc1 is not None and sc0.warmup_path is not None \
+            and sc0.warmup_path == sc1.warmup_path
+        release = executor.submit(stability.warmup_checkpoint, (sc0, threads)).result() \
+            if shared else None
+
+        def state_job(sub):
+            sc, extra = job(full(sub))
+            return (sc, extra) if sc is None or release is None else (sc, extra, release)
+
         names = tuple(spec.names[i] for i in state)
         prob = trim.Problem(names, lower[state], upper[state], fixed[state],
-                            lambda sub: job(full(sub)), evaluate, cost.residuals,
+                            state_job, evaluate, cost.residuals,
                             len(STATES) + 1, OUTPUTS, spec.fd_step, converged)
         slog = trim.Log(outdir / STATE_LOG, names, OUTPUTS, _signature(raw, spec))
         # the joints it holds are part of what its evaluations depend on
