@@ -5,6 +5,7 @@ through a matrix exponential. Its periodic orbit is the steady response, unstabl
 zeta < 0, and its multipliers are exp(lambda T) with lambda = -zeta w +- i w sqrt(1 -
 zeta^2) (e.g. Strogatz, Nonlinear Dynamics and Chaos, sec. 8.7: a limit cycle's
 multipliers are the eigenvalues of the linearised period map)."""
+import dataclasses
 import math
 
 import numpy as np
@@ -176,3 +177,19 @@ def test_dask_cluster_runs_the_same_search():
         ex.close()
     ref = trim.Search(p, runner.InProcess(), trim.Log(None, p.names, ())).run(p.u(p.start), 60)
     assert np.array_equal(res.w, ref.w)
+
+
+def test_a_search_that_stalls_stops_and_says_so():
+    """With ``stall``, a search whose iteration lowers J by less than that fraction stops
+    there: a residual that no parameter moves (here a constant 1 beside the oscillator's)
+    leaves J at 1 after the first steps, and the search ends after two iterations instead
+    of running out its evaluations."""
+    base = problem(orbit_start() * 1.2 + np.array([0.0, 0.5]))
+    prob = dataclasses.replace(
+        base, residuals=lambda out: np.append(base.residuals(out), 1.0),
+        size=base.size + 1, stall=0.05)
+    srch = trim.Search(prob, runner.InProcess(), trim.Log(None, prob.names, prob.outputs))
+    res = srch.run(prob.u(prob.start), 200)
+    assert res.status.startswith("stalled")
+    assert res.J == pytest.approx(1.0, abs=1e-6)
+    assert res.evaluations < 200

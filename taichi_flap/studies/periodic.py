@@ -148,6 +148,9 @@ def _held_trim(raw, spec, w0, file, base, executor, outdir, threads, progress,
 
 
 STATE_LOG = "state_trim.csv"
+# the first stage hands over once an iteration lowers J by less than this: the state alone
+# cannot close what the joints must
+STATE_STALL = 0.05
 
 
 def _periodic_round(raw, spec, w, job, cost, log, k, path, executor, outdir, progress):
@@ -190,7 +193,7 @@ def _periodic_round(raw, spec, w, job, cost, log, k, path, executor, outdir, pro
         names = tuple(spec.names[i] for i in state)
         prob = trim.Problem(names, lower[state], upper[state], fixed[state],
                             state_job, evaluate, cost.residuals,
-                            len(STATES) + 1, OUTPUTS, spec.fd_step, converged)
+                            len(STATES) + 1, OUTPUTS, spec.fd_step, converged, STATE_STALL)
         slog = trim.Log(outdir / STATE_LOG, names, OUTPUTS, _signature(raw, spec))
         # the joints it holds are part of what its evaluations depend on
         shown = None if progress is None else (

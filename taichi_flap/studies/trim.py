@@ -43,7 +43,9 @@ class Problem:
     dict of numbers, with "error": None or a message). residuals(outputs) -> (m,) whose
     squared norm is the cost, size: m. outputs: the keys of the outputs to log. fd_step: the
     forward-difference step, a fraction of each parameter's range. converged(outputs):
-    True stops the search there (e.g. every residual within its tolerance)."""
+    True stops the search there (e.g. every residual within its tolerance). stall: the
+    search stops once an iteration lowers J by less than this fraction of it (0: never),
+    for a stage that only brings the search near an orbit and then hands over."""
 
     names: tuple
     lower: np.ndarray
@@ -56,6 +58,7 @@ class Problem:
     outputs: tuple
     fd_step: float = 1.0e-3
     converged: Callable[[dict], bool] | None = None
+    stall: float = 0.0
 
     def w(self, u: np.ndarray) -> np.ndarray:
         return self.lower + np.asarray(u, float) * (self.upper - self.lower)
@@ -184,6 +187,10 @@ class _Stop(Exception):
     pass
 
 
+class _Stalled(Exception):
+    pass
+
+
 class Search:
     """One round of a search (round: a label that keys its evaluations in the log)."""
 
@@ -275,6 +282,9 @@ class Search:
         self.history.append(J0)
         if self.progress:
             self.progress(self.line(J0))
+        if self.p.stall > 0.0 and len(self.history) > 1 \
+                and self.history[-2] - J0 < self.p.stall * self.history[-2]:
+            raise _Stalled
         return np.column_stack(cols)
 
     def line(self, J0: float) -> str:
@@ -296,6 +306,8 @@ class Search:
             status = res.message
         except _Stop:
             status = "converged: every residual within its tolerance"
+        except _Stalled:
+            status = f"stalled: an iteration lowered J by less than {self.p.stall:.0%}"
         best = self.best
         return Outcome(best, self.p.w(np.array(best.u)), self.residual(best.outputs),
                        self.best_J, self.iterations, self.count, self.resumed, status,
