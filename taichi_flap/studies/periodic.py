@@ -151,6 +151,9 @@ STATE_LOG = "state_trim.csv"
 # the first stage hands over once an iteration lowers J by less than this: the state alone
 # cannot close what the joints must
 STATE_STALL = 0.05
+# the second ends the round once an iteration lowers J by less than this (a local minimum, or
+# the floor of the flights' own precision)
+EVERY_STALL = 0.01
 
 
 def _periodic_round(raw, spec, w, job, cost, log, k, path, executor, outdir, progress):
@@ -207,7 +210,8 @@ def _periodic_round(raw, spec, w, job, cost, log, k, path, executor, outdir, pro
             return res, stages
         w = res.w
     prob = trim.Problem(spec.names, lower, upper, np.asarray(w, float), job, evaluate,
-                        cost.residuals, len(STATES) + 1, OUTPUTS, spec.fd_step, converged)
+                        cost.residuals, len(STATES) + 1, OUTPUTS, spec.fd_step, converged,
+                        EVERY_STALL)
     srch = trim.Search(prob, executor, log, k, progress, warmup=trim.digest(path))
     every = srch.run(prob.u(w), spec.evaluations)
     stages.append(_stage("every parameter", every))

@@ -2,7 +2,9 @@
 thorax's pitch and velocities (and a torsion wing's twist) as the map's state, released from
 the orbit's own wake (the scene's thorax.warmup_path); the Jacobian by central differences
 evaluated in parallel (studies/floquet.py), its eigenvalues and eigenvectors in the states'
-own scales.
+own scales. The warm-up does not depend on the state released, so it is flown once, to a
+checkpoint at the release, from which every perturbed flight resumes (release_of,
+resumed_states; the trim's initial-state stage uses warmup_checkpoint the same way).
 """
 from __future__ import annotations
 
