@@ -15,7 +15,8 @@ multipliers are the body block's (studies/stability.py) of the orbit as found, r
 with torsion.stiffness 6.0e-4 N m/rad, damping_ratio 0.7 and the rigid feedforward (the
 measured values of section 5; undisturbed, the torsion wing flies the rigid orbit).
 
-Writes OUTDIR/family.json and OUTDIR/family.csv; prints the table.
+Writes OUTDIR/family.json and OUTDIR/family.csv (every member run so far: a run replaces the
+members it runs again); prints the table.
 """
 from __future__ import annotations
 
@@ -37,11 +38,13 @@ TORSION = {"torsion": {"stiffness": 6.0e-4, "damping_ratio": 0.7, "feedforward":
 # name: (what moves, joint, coefficient, index (None: the mean), new value in deg)
 MEMBERS = {
     "stroke_70": ("stroke amplitude beta.cos1 75.1 -> 70 deg", "beta", "cos", 0, 70.0),
-    "stroke_80": ("stroke amplitude beta.cos1 75.1 -> 80 deg", "beta", "cos", 0, 80.0),
+    "abdomen_up": ("abdomen mean th_a.mean -26.9 -> -20 deg", "th_a", "mean", None, -20.0),
     "abdomen_45": ("abdomen amplitude th_a.cos1 -60 -> -45 deg", "th_a", "cos", 0, -45.0),
     "feather_phase_9": ("feathering phase th.sin1 -11.5 -> -9 deg", "th", "sin", 0, -9.0),
     "leadlag_8": ("stroke-plane tilt eta.cos1 5.0 -> 8 deg (forward speed)", "eta", "cos", 0,
                   8.0),
+    "leadlag_3": ("stroke-plane tilt eta.cos1 5.0 -> 3 deg (forward speed)", "eta", "cos", 0,
+                  3.0),
 }
 SEARCH_JOINTS = {"th.mean": [-20.0, 30.0], "beta.mean": [-10.0, 40.0]}
 
@@ -54,9 +57,12 @@ def start_scene(name: str) -> dict:
     raw = copy.deepcopy(scene.read_yaml(BASE))
     _, joint, coeff, i, value = MEMBERS[name]
     raw["name"] = name
-    lst = list(raw["kinematics"]["joints"][joint][coeff])
-    lst[i] = value
-    raw["kinematics"]["joints"][joint][coeff] = lst
+    if i is None:
+        raw["kinematics"]["joints"][joint][coeff] = value
+    else:
+        lst = list(raw["kinematics"]["joints"][joint][coeff])
+        lst[i] = value
+        raw["kinematics"]["joints"][joint][coeff] = lst
     raw["search"]["joints"] = dict(SEARCH_JOINTS)
     # each stage's budget: SciPy counts trial points, evaluations / (n + 1) of them, and a
     # stage whose trust region shrinks spends them fast
@@ -101,7 +107,10 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     names = [n for n in args.only.split(",") if n] or ["periodic_flight", *MEMBERS]
     ex = runner.executor_for(args.workers)
-    rows = []
+    # the members run before are kept (a later run replaces those it runs again)
+    doc = out / "family.json"
+    kept = {r["name"]: r for r in json.loads(doc.read_text())} if doc.exists() else {}
+    rows: list = []
     for name in names:
         t0 = time.perf_counter()
         if name == "periodic_flight":
@@ -138,11 +147,14 @@ def main(argv=None) -> int:
                     else mult["torsion"]["abs"][0] < min(1.0, mult["rigid"]["abs"][0]),
                     "errors": {w: m["error"] for w, m in mult.items() if "error" in m},
                     "wall_s": round(time.perf_counter() - t0, 1)})
-        rows.append(row)
+        kept[name] = row
+        order = ["periodic_flight", *MEMBERS]
+        rows = sorted(kept.values(), key=lambda r: order.index(r["name"])
+                      if r["name"] in order else len(order))
         print(f"{name}: periodic {row['periodic']}, J {row['J']}, rigid |mu| "
               f"{_num(row['rigid_abs'])}, torsion |mu| {_num(row['torsion_abs'])} "
               f"({row['wall_s']:.0f} s) {row['errors'] or ''}", flush=True)
-        atomic_write(out / "family.json", json.dumps(rows, indent=2) + "\n")
+        atomic_write(doc, json.dumps(rows, indent=2) + "\n")
     ex.close()
     buf = io.StringIO()
     keys = [k for k in rows[0] if not k.endswith("_modes") and k != "errors"]

@@ -186,8 +186,12 @@ def _periodic_round(raw, spec, w, job, cost, log, k, path, executor, outdir, pro
         sc1, _ = job(other)
         shared = sc0 is not None and sc1 is not None and sc0.warmup_path is not None \
             and sc0.warmup_path == sc1.warmup_path
-        release = executor.submit(stability.warmup_checkpoint, (sc0, threads)).result() \
-            if shared else None
+        release = None
+        if shared:
+            try:
+                release = executor.submit(stability.warmup_checkpoint, (sc0, threads)).result()
+            except RuntimeError:
+                pass        # a warm-up that fails: each evaluation then fails on its own
 
         def state_job(sub):
             sc, extra = job(full(sub))
