@@ -202,9 +202,9 @@ def _periodic_round(raw, spec, w, job, cost, log, k, path, executor, outdir, pro
                             state_job, evaluate, cost.residuals,
                             len(STATES) + 1, OUTPUTS, spec.fd_step, converged, STATE_STALL)
         slog = trim.Log(outdir / STATE_LOG, names, OUTPUTS, _signature(raw, spec))
-        # the joints it holds are part of what its evaluations depend on
         shown = None if progress is None else (
             lambda line: progress(line.replace(f"round {k}", f"round {k} (initial state)", 1)))
+        # the joints it holds are part of what its evaluations depend on: in their key
         srch = trim.Search(prob, executor, slog, k, shown,
                            warmup=trim.digest([path, fixed.tolist()]))
         res = srch.run(prob.u(fixed[state]), spec.evaluations)
