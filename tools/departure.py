@@ -49,15 +49,9 @@ def fly(job):
     periods, stopped once it departs from ``ref`` ((rows, 2): pitch, z of the unperturbed
     flight; None: fly them all). Returns (t, pitch, z) of the rows flown, each (rows,)."""
     sc, template, s, periods, ref, limit_z, threads = job
-    import dataclasses
+    from taichi_flap.butterfly import records
+    from taichi_flap.studies import stability
 
-    from taichi_flap.butterfly import flight, records
-    from taichi_flap.core import runtime
-    from taichi_flap.studies import runner, stability
-
-    runner.set_threads(threads)
-    runtime.ensure(sc.arch, quiet=True)
-    sc = dataclasses.replace(stability.perturbed(sc, s), periods=periods, output=None)
     cols = {c: i for i, c in enumerate(records.columns(sc))}
 
     def monitor(rows, table, partial, state):
@@ -67,7 +61,7 @@ def fly(job):
         return bool(abs(row[cols["th_t"]] - ref[rows - 1, 0]) > PITCH_LIMIT
                     or abs(row[cols["z"]] - ref[rows - 1, 1]) > limit_z)
 
-    res = flight.run(sc, monitor=monitor, resume=template)
+    res = stability.resumed_flight(sc, template, s, periods, monitor, threads)
     tab = res.table
     return tab[:, cols["t"]], tab[:, cols["th_t"]], tab[:, cols["z"]]
 

@@ -94,14 +94,22 @@ def warmup_checkpoint(job) -> dict:
     return got["state"]
 
 
+def resumed_flight(sc, template, s, periods: int, monitor=None, threads=None):
+    """In a worker: the flight of scene sc released at the map state s (perturbed), resumed
+    from the release checkpoint ``template`` (release_of) for ``periods`` recorded periods,
+    with flight.run's monitor; the FlightRun."""
+    _threads(threads, sc)
+    from ..butterfly import flight
+
+    sc = dataclasses.replace(perturbed(sc, s), periods=periods, output=None)
+    return flight.run(sc, monitor=monitor, resume=template)
+
+
 def resumed_states(job) -> list:
     """A worker: the flight released at the map state s (perturbed), resumed from the release
     checkpoint ``template`` and flown ``periods`` periods; the map state at the end of each,
     (periods, k). job = (scene, template, s, periods, threads)."""
     sc, template, s, periods, threads = job
-    _threads(threads, sc)
-    from ..butterfly import flight
-
     entries, m, got = body_entries(sc), sc.steps_per_period, []
 
     def monitor(rows, table, partial, state):
@@ -110,8 +118,8 @@ def resumed_states(job) -> list:
             got.append([float(st["loop." + arr][i]) for arr, i in entries])
         return len(got) >= periods
 
-    sc = dataclasses.replace(perturbed(sc, s), periods=periods + 1, output=None)
-    res = flight.run(sc, monitor=monitor, resume=template)
+    # one more period recorded, so that the monitor is called at the last period's end
+    res = resumed_flight(sc, template, s, periods + 1, monitor, threads)
     if len(got) < periods:
         raise RuntimeError(f"a perturbed flight stopped after {len(got)} of {periods} "
                            f"periods: {res.error}")
