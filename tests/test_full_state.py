@@ -77,14 +77,15 @@ def test_subspace_iteration_finds_a_known_operators_dominant_eigenvalues():
 def test_floquet_whole_reports_both_maps_and_the_largest_flight_mode(tmp_path, capsys):
     """``floquet --whole -o f.json``: the body block (labelled) and the whole system's modes,
     largest |mu| first, each classed by its body part; body_dominant_abs is the largest |mu|
-    of a flight mode (none: null). Coarse (100 steps a period), a block of 2, 2 iterations."""
+    of a flight mode (none: null); along_flight holds the body's response carried along the
+    flight. Coarse (100 steps a period), a block of 2, 2 iterations, one period along."""
     import json
 
     from taichi_flap import cli
 
     out = tmp_path / "f.json"
     argv = ["floquet", SCENE, "--set", "time.steps_per_period=100", "--whole", "--block", "2",
-            "--iterations", "2", "--workers", "1", "-o", str(out)]
+            "--iterations", "2", "--along", "1", "--workers", "1", "-o", str(out)]
     assert cli.main(argv) == 0
     doc = json.loads(out.read_text())
     assert doc["map"].startswith("body block")
@@ -98,4 +99,36 @@ def test_floquet_whole_reports_both_maps_and_the_largest_flight_mode(tmp_path, c
         assert sum(m["parts"].values()) + m["body_part"] == pytest.approx(1.0)
     flight = [m["abs"] for m in whole["modes"] if m["kind"] == "flight"]
     assert doc["body_dominant_abs"] == (max(flight) if flight else None)
-    assert "whole system" in capsys.readouterr().out
+    assert doc["along_flight"]["error"] is None
+    along = doc["along_flight"]["periods"]
+    assert [t["period"] for t in along] == [1] and np.shape(along[0]["body_response"]) == (4, 4)
+    shown = capsys.readouterr().out
+    assert "whole system" in shown and "carried along the flight" in shown
+
+
+def test_the_tangent_along_the_flight_is_the_odd_part_of_perturbed_flights():
+    """A +-1e-8 rad pitch departure at the section, flown three periods in double: the odd
+    part of the body's departure, (p - m) / 2 delta, is the tangent map's body response
+    Phi_n's pitch column at every period end, within 1 %. (Measured: 0.5, 0.1 and 0.3 %,
+    while the departure grows 190 times.) The body block alone, the same period's map from
+    the orbit's wake, misses the second period by an order of magnitude: the perturbation's
+    own wake, shed in the first period, acts in the second."""
+    sc = fs.flight_scene(SCENE, COARSE)
+    start = fs.section(sc, 1)
+    lay = fs.layout(sc, start)
+    s0 = fs.pack(start, lay)
+    delta = 1e-8
+    e = np.zeros(lay.size)
+    e[0] = 1.0                                            # pitch, in radians
+    p, m = (fs.states_along((SCENE, COARSE, s, start, lay, None, 3))
+            for s in (s0 + delta * e, s0 - delta * e))
+    from taichi_flap.studies import runner
+
+    tangent = fs.tangent_along(SCENE, runner.InProcess(), COARSE, periods=3)
+    phi = [np.array(t["body_response"]) for t in tangent["periods"]]
+    for n in range(3):
+        odd = (p[n] - m[n])[:lay.n_body] / (2.0 * delta)
+        assert np.linalg.norm(odd - phi[n][:, 0]) < 0.01 * np.linalg.norm(odd)
+    block = phi[0]                                        # the first period is the body block
+    odd2 = (p[1] - m[1])[:lay.n_body] / (2.0 * delta)
+    assert np.linalg.norm(block @ block[:, 0]) < 0.2 * np.linalg.norm(odd2)

@@ -249,6 +249,18 @@ def test_in_free_flight_the_rigid_feedforward_flies_the_rigid_run():
     assert np.max(np.abs(t["th"] - t["th_des"])[:m]) < 1e-7
 
 
+
+def test_a_plain_function_monitor_stops_a_run_whose_feedforward_is_flown_first():
+    """flight.run's monitor may be a plain function (the studies' are): with the rigid
+    feedforward, the rigid run flown first watches only a monitor's ``stop``, and the torsion
+    run stops where the function says, 5 recorded steps in."""
+    d = {"time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1},
+         "wake": {"shed_per_period": 20}, "torsion": {"feedforward": "rigid"}}
+    sc = scene.load(SCENES / "free_flight.yaml", d)
+    run = flight.run(sc, monitor=lambda rows, table, partial, state: rows == 5)
+    assert run.error is None and run.summary["interrupted"]
+    assert run.table.shape[0] == 5
+
 # --- added mass: the coupling --------------------------------------------------------------
 
 DENSE = {"fluid": {"density": 4.0 * 1.225}, "wake": {"shed_per_period": 10},

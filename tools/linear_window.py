@@ -14,6 +14,12 @@ reference give odd_n = (p - m) / 2 and even_n = (p + m) / 2 - ref, in the states
 the prediction is M^n delta Re(v). The three flights resume from the release, the warm-up
 flown once (studies/stability.release_of). Printed per period: |odd|, |M^n delta Re(v)|, their
 relative difference, |even| and the ratio even / odd.
+
+With --whole, the prediction is the whole system's instead: the body's unit departures
+carried along the flight by the whole state's tangent map (studies/full_state.tangent_along,
+2 x 4 + 1 flights a period), Phi_n, against the same flights released at the section (just
+after the first recorded step) at s0 +- delta d, d the real part of Phi_1's leading
+eigenvector; Phi_1^n d, the section's body block, is printed beside it.
 """
 from __future__ import annotations
 
@@ -34,8 +40,12 @@ def main(argv=None) -> int:
                     help="the perturbation, a fraction of the states' scales")
     ap.add_argument("--periods", type=int, default=4)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--whole", action="store_true",
+                    help="predict with the whole system's tangent along the flight")
     args = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT))
+    if args.whole:
+        return whole(args)
     from taichi_flap import scene
     from taichi_flap.studies import runner, stability
 
@@ -68,6 +78,46 @@ def main(argv=None) -> int:
         print(f"{n + 1:2d}  {np.linalg.norm(odd):11.4e}  {np.linalg.norm(p):11.4e}  "
               f"{np.linalg.norm(odd - p) / np.linalg.norm(p):12.3f}   "
               f"{np.linalg.norm(even):11.4e}  {np.linalg.norm(even) / np.linalg.norm(odd):10.3f}")
+    return 0
+
+
+def whole(args) -> int:
+    """The flights against the whole system's tangent along the flight (--whole)."""
+    from taichi_flap.core import runtime
+    from taichi_flap.studies import full_state as fs, runner
+
+    ex = runner.executor_for(args.workers)
+    tangent = fs.tangent_along(str(SCENE), ex, None, args.periods)
+    phi = [np.array(t["body_response"]) for t in tangent["periods"]]
+    lam, vec = np.linalg.eig(phi[0])
+    lead = int(np.argmax(np.abs(lam)))
+    d = np.real(vec[:, lead]) / np.linalg.norm(np.real(vec[:, lead]))
+    sc = fs.flight_scene(str(SCENE), None)
+    runtime.ensure(sc.arch, quiet=True)
+    start = fs.section(sc, 1)
+    lay = fs.layout(sc, start)
+    s0 = fs.pack(start, lay)
+    e = np.zeros(lay.size)
+    e[:lay.n_body] = args.delta * d
+    threads = getattr(ex, "threads", None)
+    futures = [ex.submit(fs.states_along, (str(SCENE), None, s, start, lay, threads,
+                                           args.periods)) for s in (s0, s0 + e, s0 - e)]
+    for _ in ex.as_completed(futures):
+        pass
+    ref, plus, minus = ([x[:lay.n_body] for x in f.result()] for f in futures)
+    ex.close()
+    print(f"whole system along the flight ({tangent['flights']} flights); delta "
+          f"{args.delta:g} along Re(v) of Phi_1's |mu| = {abs(lam[lead]):.4f}")
+    print(" n   |odd|/delta  |Phi_n d|    odd vs Phi_n d  |Phi_1^n d|   even / odd")
+    block = d.copy()
+    for n in range(args.periods):
+        block = phi[0] @ block
+        odd = 0.5 * (plus[n] - minus[n]) / args.delta
+        even = (0.5 * (plus[n] + minus[n]) - ref[n]) / args.delta
+        p = phi[n] @ d
+        print(f"{n + 1:2d}  {np.linalg.norm(odd):11.4e}  {np.linalg.norm(p):11.4e}  "
+              f"{np.linalg.norm(odd - p) / np.linalg.norm(p):12.4f}    "
+              f"{np.linalg.norm(block):11.4e}  {np.linalg.norm(even) / np.linalg.norm(odd):8.3f}")
     return 0
 
 

@@ -25,7 +25,6 @@ import copy
 import csv
 import io
 import json
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -39,8 +38,11 @@ TORSION = {"torsion": {"stiffness": 6.0e-4, "damping_ratio": 0.7, "feedforward":
 MEMBERS = {
     "stroke_70": ("stroke amplitude beta.cos1 75.1 -> 70 deg", "beta", "cos", 0, 70.0),
     "abdomen_up": ("abdomen mean th_a.mean -26.9 -> -20 deg", "th_a", "mean", None, -20.0),
+    "abdomen_down": ("abdomen mean th_a.mean -26.9 -> -32 deg", "th_a", "mean", None, -32.0),
     "abdomen_45": ("abdomen amplitude th_a.cos1 -60 -> -45 deg", "th_a", "cos", 0, -45.0),
     "feather_phase_9": ("feathering phase th.sin1 -11.5 -> -9 deg", "th", "sin", 0, -9.0),
+    "feather_phase_10": ("feathering phase th.sin1 -11.5 -> -10.5 deg", "th", "sin", 0,
+                         -10.5),
     "leadlag_8": ("stroke-plane tilt eta.cos1 5.0 -> 8 deg (forward speed)", "eta", "cos", 0,
                   8.0),
     "leadlag_3": ("stroke-plane tilt eta.cos1 5.0 -> 3 deg (forward speed)", "eta", "cos", 0,
@@ -70,6 +72,15 @@ def start_scene(name: str) -> dict:
     raw["search"]["rounds"] = 4
     raw.pop("output", None)
     return raw
+
+
+def shipped_text(name: str, found: Path) -> str:
+    """The member's scene as shipped: trim's periodic.yaml with a header saying where it
+    came from, the paths in it relative to the repository."""
+    return ("# A member of the family of orbits of docs/periodic.md (\"A family of orbits\"), "
+            "trimmed by\n"
+            f"# `python tools/orbit_family.py --only {name}` from scenes/periodic_flight.yaml "
+            "with one coefficient moved.\n" + found.read_text().replace(f"{ROOT}/", ""))
 
 
 def _num(v) -> str:
@@ -130,7 +141,7 @@ def main(argv=None) -> int:
                    "periodic": summary["periodic"]}
             if summary["periodic"]:
                 FAMILY.mkdir(exist_ok=True)
-                shutil.copyfile(found, FAMILY / f"{name}.yaml")
+                atomic_write(FAMILY / f"{name}.yaml", shipped_text(name, found))
         mult = multipliers(found, ex)
         from taichi_flap import scene
 

@@ -71,6 +71,8 @@ def figure(path: Path, rows: list[dict], factors, zetas, rigid_abs: float, flap_
     A = np.array([[next(r["mu1_abs"] for r in rows if r["K_factor"] == f and r["zeta"] == z)
                    for f in factors] for z in zetas])
     x = np.log2(np.asarray(factors))
+    if len(zetas) == 1:
+        return _line(path, rows, factors, zetas[0], rigid_abs, flap_hz, k_paper)
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
     # a log scale centred on |mu| = 1: growth and decay by the same factor look alike
     span = max(abs(math.log(A.min())), abs(math.log(A.max())), abs(math.log(rigid_abs)))
@@ -98,6 +100,42 @@ def figure(path: Path, rows: list[dict], factors, zetas, rigid_abs: float, flap_
     top.set_xticks(x)
     top.set_xticklabels([f"{ratio[f]:.2f}" for f in factors])
     top.set_xlabel(f"f_n,air / f (f = {flap_hz:.2f} Hz)")
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    atomic_write(path, buf.getvalue())
+
+
+def _line(path: Path, rows: list[dict], factors, zeta: float, rigid_abs: float,
+          flap_hz: float, k_paper: float) -> None:
+    """One damping ratio: the dominant multiplier (signed when it is real) against
+    f_n,air / f, the grid's K values on a top axis."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from taichi_flap.core.output import atomic_write
+
+    by = {r["K_factor"]: r for r in rows if r["zeta"] == zeta}
+    ratio = np.array([by[f]["fn_air_over_f"] for f in factors])
+    mu = np.array([by[f]["mu1_re"] if by[f]["mu1_im"] == 0.0 else by[f]["mu1_abs"]
+                   for f in factors])
+    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    ax.plot(ratio, mu, "o-", color="C3", label="dominant mu (signed when real, else |mu|)")
+    for v, lab in ((1.0, "|mu| = 1"), (-1.0, None)):
+        ax.axhline(v, color="k", lw=0.8, ls="--", label=lab)
+    ax.axhline(rigid_abs, color="0.5", lw=1.0, label=f"rigid wing, |mu| = {rigid_abs:.3f}")
+    for h in np.arange(np.ceil(ratio.min() * 2) / 2, ratio.max(), 0.5):
+        ax.axvline(h, color="0.85", lw=0.8, zorder=0)
+    ax.set_xlabel(f"f_n,air / f (f = {flap_hz:.2f} Hz)")
+    ax.set_ylabel("dominant multiplier (body block)")
+    top = ax.secondary_xaxis("top")
+    top.set_xticks(ratio)
+    top.set_xticklabels([f"{f:g}" for f in factors], fontsize=8)
+    top.set_xlabel(f"K / K_paper (K_paper = {k_paper:.1e} N m/rad), zeta = {zeta:g}")
     ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
     buf = io.BytesIO()

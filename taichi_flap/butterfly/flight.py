@@ -101,7 +101,9 @@ def _with_feedforward(sc: ButterflyScene, strong: bool, monitor, resume):
     elif tors is not None and tors.feedforward == "rigid" and not tors.ff_table:
         # the rigid run integrated as the torsion run will be (a free thorax's path depends
         # on the integrator at O(dt^2)), so that undisturbed the two fly the same
-        ff, rigid = rigid_feedforward(sc, strong, monitor and Monitor(stop=monitor.stop))
+        # the rigid run only watches the monitor's stop (a plain function has none)
+        watch = monitor and Monitor(stop=getattr(monitor, "stop", None))
+        ff, rigid = rigid_feedforward(sc, strong, watch)
         if ff is None:
             stopped = rigid.summary["interrupted"]       # stopped in it: nothing to resume
             out = FlightRun(sc, columns(sc), np.zeros((0, len(columns(sc)))), error=None

@@ -94,7 +94,10 @@ release holds the wake's lines relative to the thorax, their circulations, the r
 the far sums' history (studies/full_state.py); its period map is differenced along a block
 of directions at a time (2 x --block flights an iteration, in parallel) and subspace
 iteration finds the leading modes, each classed as a flight or a wake mode by its body
-part. body_dominant_abs in the JSON is the largest |mu| among the flight modes. These
+part. body_dominant_abs in the JSON is the largest |mu| among the flight modes. The
+orbit's old wake is not periodic, so those modes describe one period; along_flight carries
+the body's unit departures along the flight itself for --along periods (the whole state's
+tangent map, 2 x states + 1 flights a period) and gives the body's response after each. These
 flights sum the roll-up in double precision by the direct sum. Exit status: 0 done; 1 a
 flight failed; 2 bad input.
 """
@@ -271,12 +274,16 @@ def add_floquet(sub) -> None:
                     help="write the multipliers there (default: print only)")
     fq.add_argument("--whole", action="store_true",
                     help="also the whole system's (body and wake) dominant multipliers")
-    fq.add_argument("--block", type=positive_int, default=8, metavar="K",
-                    help="--whole: directions differenced at once (default 8)")
-    fq.add_argument("--iterations", type=positive_int, default=30, metavar="N",
-                    help="--whole: subspace iterations at most (default 30)")
+    fq.add_argument("--block", type=positive_int, default=6, metavar="K",
+                    help="--whole: directions differenced at once (default 6)")
+    fq.add_argument("--iterations", type=positive_int, default=12, metavar="N",
+                    help="--whole: subspace iterations at most (default 12)")
+    fq.add_argument("--along", type=positive_int, default=3, metavar="N",
+                    help="--whole: periods to carry the body's departures along the flight "
+                         "(default 3)")
     fq.add_argument("--whole-step", type=positive_float, default=1e-6, metavar="H",
-                    help="--whole: the difference step in the state's scales (default 1e-6)")
+                    help="--whole: the subspace iteration's difference step in the state's "
+                         "scales (default 1e-6)")
 
 
 def floquet(args) -> int:
@@ -320,6 +327,8 @@ def floquet(args) -> int:
                 args.scene, executor, over or None, args.block, args.whole_step,
                 args.iterations, progress=shown)
             block["body_dominant_abs"] = block["whole_system"]["body_dominant_abs"]
+            block["along_flight"] = full_state.tangent_along(
+                args.scene, executor, over or None, args.along)
     except KeyboardInterrupt:
         executor.close(cancel=True)
         return 130
@@ -349,6 +358,17 @@ def floquet(args) -> int:
                   f"body part {m['body_part']:.3f}, residual {m['residual']:.2g})")
         flight = block["body_dominant_abs"]
         print(f"  largest |mu| of a flight mode: {flight:.4f}" if flight is not None else
-              f"  no flight mode among the {len(w['modes'])} leading ones (all wake modes): "
-              "a larger --block reaches further")
+              f"  no flight mode among the {len(w['modes'])} leading ones: the body sheds "
+              "a wake that dominates every mode it takes part in (docs/periodic.md)")
+        a = block["along_flight"]
+        print(f"the body's departures carried along the flight ({a['flights']} flights, "
+              f"{a['wall_s']:.0f} s): after n periods, |eigenvalues of the body's response| "
+              "and their growth a period")
+        for t in a["periods"]:
+            lam = ", ".join(f"{abs(complex(*z)):.4g}" for z in t["eigenvalues"])
+            grow = ", ".join(f"{g:.3f}" for g in t["growth_per_period"])
+            print(f"  n = {t['period']}: {lam}  (a period: {grow})")
+        if a["error"] is not None:
+            print(f"  stopped: {a['error'][:300]}")
+            return 1
     return 0

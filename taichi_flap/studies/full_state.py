@@ -33,6 +33,12 @@ mode of the wake's sheet that hardly moves the body. The class is judged on the 
 states (body, lines, circulations): the stored velocities are functions of earlier positions
 through the wake's steep gradients (some 150 per second in the orbit's wake), and they would
 dominate any vector's norm.
+
+The orbit is not a fixed point of this map (its old wake is not periodic, and a Newton step
+on the whole state lands far outside the map's linear range: docs/periodic.md), so powers
+of its Jacobian at s_0 are not the flight's response over several periods. tangent_along
+carries the body's unit departures along the flight itself instead, J(s_n-1) ... J(s_0) E,
+which ``floquet --whole`` reports beside the modes.
 """
 from __future__ import annotations
 
@@ -129,23 +135,31 @@ def unpack(v, template: dict, lay: Layout) -> dict:
     return out
 
 
-def section(sc, done: int, resume: dict | None = None) -> dict:
-    """The flight's checkpoint after its recorded step ``done`` (1: the first), flown from
-    the start or from ``resume``; RuntimeError when the flight stops before it."""
+def sections(sc, done: tuple, resume: dict | None = None) -> list:
+    """The flight's checkpoints after each of its recorded steps ``done`` (increasing; 1: the
+    first), flown once from the start or from ``resume``; RuntimeError when the flight stops
+    before the last."""
     from ..butterfly import flight
 
-    got = {}
+    got = []
 
     def monitor(rows, table, partial, state):
-        if rows == done:
-            got["state"] = state()
-            return True
-        return False
+        if rows == done[len(got)]:
+            got.append(state())
+        return len(got) == len(done)
 
-    res = flight.run(sc, monitor=monitor, resume=resume)
-    if "state" not in got:
-        raise RuntimeError(f"the flight ended before recorded step {done}: {res.error}")
-    return got["state"]
+    # enough periods for the last; the monitor stops the flight there
+    periods = max(sc.periods, done[-1] // sc.steps_per_period + 1)
+    res = flight.run(dataclasses.replace(sc, periods=periods), monitor=monitor, resume=resume)
+    if len(got) < len(done):
+        raise RuntimeError(f"the flight ended before recorded step {done[len(got)]}: "
+                           f"{res.error}")
+    return got
+
+
+def section(sc, done: int, resume: dict | None = None) -> dict:
+    """The flight's checkpoint after its recorded step ``done`` (1: the first)."""
+    return sections(sc, (done,), resume)[0]
 
 
 def flight_scene(path: str, overrides: dict | None):
@@ -159,10 +173,11 @@ def flight_scene(path: str, overrides: dict | None):
     return dataclasses.replace(sc, periods=max(sc.periods, 2), output=None)
 
 
-def period_map(job) -> np.ndarray:
-    """A worker's evaluation of P: job = (scene path, overrides, state vector, template
-    checkpoint, layout, threads) -> the state vector one period later."""
-    path, overrides, v, template, lay, threads = job
+def states_along(job) -> list:
+    """A worker's flight from a state vector: job = (scene path, overrides, state vector,
+    template checkpoint, layout, threads, periods) -> the state vectors at the section after
+    each of the periods, one flight."""
+    path, overrides, v, template, lay, threads, periods = job
     from . import runner
 
     runner.set_threads(threads)
@@ -170,9 +185,89 @@ def period_map(job) -> np.ndarray:
 
     sc = flight_scene(path, overrides)
     runtime.ensure(sc.arch, quiet=True)
-    start = unpack(v, template, lay)
-    end = section(sc, len(template["loop.table"]) + sc.steps_per_period, resume=start)
-    return pack(end, lay)
+    first = len(template["loop.table"])
+    ends = tuple(first + n * sc.steps_per_period for n in range(1, periods + 1))
+    return [pack(x, lay) for x in sections(sc, ends, resume=unpack(v, template, lay))]
+
+
+def period_map(job) -> np.ndarray:
+    """A worker's evaluation of P: job = (scene path, overrides, state vector, template
+    checkpoint, layout, threads) -> the state vector one period later."""
+    return states_along(tuple(job) + (1,))[0]
+
+
+def primary(lay: Layout) -> np.ndarray:
+    """(lay.size,) bool: the body's entries and the wake's primary arrays (PRIMARY), the
+    states that the stored velocities and sums are functions of."""
+    mask = np.zeros(lay.size, bool)
+    mask[:lay.n_body] = True
+    for key, _, _, sl in lay.wake:
+        mask[sl] = key[len("vl."):] in PRIMARY
+    return mask
+
+
+def tangent_along(path: str, executor, overrides: dict | None = None, periods: int = 3,
+                  h: float = 1e-4, h_first: float = 1e-6) -> dict:
+    """The whole flight's linear response to a perturbation of the body, carried along the
+    flight itself for ``periods`` periods: W_n = J(s_n-1) ... J(s_0) E, E the body's unit
+    directions at the section, s_k = P^k(s_0) the flight's state k periods on and J(s) the
+    Jacobian of the period map there (central differences, 2 x body states + 1 flights a
+    period, in parallel). The orbit is not a fixed point of the whole map (its old wake is not
+    periodic, docs/periodic.md), so J(s_0)^n is not the flight's response over n periods;
+    this product is. Each column is differenced with a step in its primary states' norm (the
+    stored velocities, a steep function of the lines' positions, would otherwise hold nearly
+    all of the norm and leave the lines' part of the step near rounding): h_first in the
+    first period, where the departure is the body's alone and the period grows it into a
+    wake departure some 1e3 times its size, and h after, where the body's part of a column is
+    some 1e-4 of its wake's, so that the rounding a smaller step leaves in the wake would be
+    a large part of the body's response (measured: docs/periodic.md).
+
+    Returns, per period n, the body-to-body block Phi_n = E^T W_n (in the body's scales: the
+    body's departure after n periods from a unit departure at the section), its eigenvalues,
+    their moduli to the power 1/n (the growth a period), and the primary norm of each column;
+    ``error`` says which period's flight failed (the periods before it are kept), else None."""
+    from ..core import runtime
+
+    sc = flight_scene(path, overrides)
+    runtime.ensure(sc.arch, quiet=True)
+    t0 = time.perf_counter()
+    template = section(sc, 1)
+    lay = layout(sc, template)
+    mask = primary(lay)
+    threads = getattr(executor, "threads", None)
+    s = pack(template, lay)
+    W = np.zeros((lay.size, lay.n_body))
+    W[:lay.n_body] = np.eye(lay.n_body)
+    out, error = [], None
+    for n in range(1, periods + 1):
+        steps = (h_first if n == 1 else h) / np.linalg.norm(W[mask], axis=0)
+        points = [s] + [s + sign * steps[j] * W[:, j] for j in range(lay.n_body)
+                        for sign in (1.0, -1.0)]
+        futures = {executor.submit(period_map, (path, overrides, v, template, lay, threads)): i
+                   for i, v in enumerate(points)}
+        got = [None] * len(points)
+        try:
+            for fut in executor.as_completed(list(futures)):
+                got[futures[fut]] = fut.result()
+        except RuntimeError as exc:               # a flight failed: keep the periods done
+            error = f"period {n}: {exc}"
+            break
+        W = np.stack([(got[1 + 2 * j] - got[2 + 2 * j]) / (2.0 * steps[j])
+                      for j in range(lay.n_body)], axis=1)
+        s = got[0]
+        phi = W[:lay.n_body]
+        lam = np.linalg.eigvals(phi)
+        lam = lam[np.argsort(-np.abs(lam), kind="stable")]
+        out.append({"period": n, "body_response": phi.tolist(),
+                    "eigenvalues": [[float(z.real), float(z.imag)] for z in lam],
+                    "growth_per_period": [float(abs(z) ** (1.0 / n)) for z in lam],
+                    "primary_norms": np.linalg.norm(W[mask], axis=0).tolist()})
+    return {"method": "the body's unit departures carried along the flight by the whole "
+                      "state's tangent map (central differences a period at a time)",
+            "states": [f"{arr}[{i}]" for arr, i, _ in lay.body], "fd_step": h,
+            "fd_step_first": h_first,
+            "periods": out, "flights": periods * (2 * lay.n_body + 1), "error": error,
+            "wall_s": round(time.perf_counter() - t0, 1)}
 
 
 def subspace_iteration(apply, n: int, k: int, iterations: int, tol: float = 1e-3,
