@@ -235,3 +235,25 @@ def test_version_and_help_are_plain_text(capsys):
         assert e.value.code == 0
         text = capsys.readouterr().out
         assert "usage:" in text and "``" not in text, argv
+
+
+def test_the_progress_bar_estimates_from_the_steps_it_has_seen(monkeypatch, capsys):
+    """The bar's time left is the rate since its first call times what remains: 100 s of
+    start-up before the first step do not enter it, and until a few steps have run it says
+    "estimating". It names what it counts, and ends its line when the count is complete."""
+    from taichi_flap.cli import args
+
+    clock = [0.0]
+    monkeypatch.setattr(args.time, "perf_counter", lambda: clock[0])
+    bar = args.Progress(quiet=False, delay=0.0, unit="frames")
+    clock[0] = 100.0                              # start-up: compilation, the warm-up's set-up
+    for t, done in ((100.0, 1), (100.3, 3), (110.0, 101), (120.0, 201)):
+        clock[0] = t
+        bar(done, 201)
+    shown = capsys.readouterr().err.split("\r")[1:]
+    assert "1/201 frames, estimating" in shown[0] and "estimating" in shown[1]
+    assert "101/201 frames,    10 s left" in shown[2]           # 10 s for 100, 100 to go
+    assert shown[3].startswith("[" + "#" * 30 + "] 201/201 frames, done")
+    assert shown[3].endswith("\n")
+    bar.close()
+    assert capsys.readouterr().err == ""                     # the line was already ended

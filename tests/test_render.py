@@ -1,5 +1,6 @@
 """3D render and video: offscreen GGUI on the software Vulkan driver (installed by .ci/run),
-the Matplotlib fallback, the MP4 read back, and the line a machine without Vulkan gets."""
+the Matplotlib fallback, the MP4 read back, and the line a machine without Vulkan gets. The
+GGUI tests skip, saying why, where no Vulkan device can be opened."""
 import os
 import subprocess
 import sys
@@ -19,6 +20,14 @@ COARSE = {"time": {"steps_per_period": 100, "warmup_periods": 1, "periods": 1},
 
 
 @pytest.fixture(scope="module")
+def ggui():
+    """Skips a test that needs GGUI where this machine opens no Vulkan device."""
+    why = render.ggui_unavailable()
+    if why is not None:
+        pytest.skip(f"{why}: install mesa-vulkan-drivers and libvulkan1 (.ci/run does)")
+
+
+@pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("render_run")
     assert api.run("scenes/tethered.yaml", COARSE, outdir=out).error is None
@@ -33,7 +42,7 @@ def test_a_run_with_a_video_block_writes_its_mp4(run_dir):
     assert not list(run_dir.glob(".wake.mp4.*"))       # no temporary file left
 
 
-def test_render_png_frames_and_video_read_back(run_dir, tmp_path):
+def test_render_png_frames_and_video_read_back(ggui, run_dir, tmp_path):
     import imageio.v3 as iio
 
     paths = [p for _, p in snapshots.listing(run_dir)]
@@ -63,9 +72,11 @@ def _plate_snapshot():
 
 
 @pytest.mark.parametrize("backend", ["ggui", "matplotlib"])
-def test_the_wing_is_drawn_where_it_is(backend):
+def test_the_wing_is_drawn_where_it_is(backend, request):
     """The camera looks at the plate's centre from four times its half-diagonal: the plate
     fills the middle of the picture, in the wing's colour, and the edges stay background."""
+    if backend == "ggui":
+        request.getfixturevalue("ggui")
     f = view.frame(_plate_snapshot())
     cam = view.camera([f])
     size = (200, 150)
@@ -95,7 +106,30 @@ def test_without_vulkan_render_says_so_and_exits_2(run_dir):
     assert not (run_dir / "x.mp4").exists()
 
 
-def test_a_frame_smaller_than_the_colour_bar_shows_what_fits(run_dir, tmp_path):
+def test_without_vulkan_a_runs_video_is_drawn_with_matplotlib(tmp_path):
+    """A run whose scene asks for a video, on a machine without a Vulkan device (the ICD
+    file hidden), still writes wake.mp4, drawn by the Matplotlib renderer, and says so in one
+    line."""
+    import imageio.v3 as iio
+
+    import yaml
+
+    from taichi_flap import scene
+
+    raw = scene.merge(scene.read_yaml("scenes/tethered.yaml"), scene.merge(COARSE, {
+        "output": {"snapshots": {"times": [0.0, 0.0096]}, "video": {"size": [160, 120]}}}))
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(raw))
+    env = dict(os.environ, VK_ICD_FILENAMES="/nonexistent/icd.json")
+    p = subprocess.run([sys.executable, "-m", "taichi_flap", "run", str(tmp_path / "s.yaml"),
+                        "-o", str(tmp_path / "run"), "--quiet"],
+                       capture_output=True, text=True, env=env, timeout=600)
+    assert p.returncode == 0, p.stderr
+    notes = [x for x in p.stderr.splitlines() if "Vulkan" in x]
+    assert len(notes) == 1 and "Matplotlib" in notes[0], p.stderr
+    assert iio.imread(tmp_path / "run" / "wake.mp4", index=None).shape == (2, 120, 160, 3)
+
+
+def test_a_frame_smaller_than_the_colour_bar_shows_what_fits(ggui, run_dir, tmp_path):
     import imageio.v3 as iio
 
     paths = [p for _, p in snapshots.listing(run_dir)]

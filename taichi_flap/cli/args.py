@@ -9,31 +9,50 @@ import sys
 import time
 
 class Progress:
-    """A progress bar on stderr, shown only once a run has taken more than a few seconds."""
+    """A progress bar on stderr, shown only once a run has taken more than a few seconds.
+    unit: what it counts ("steps", "frames"). The time left is estimated from the rate since
+    the first call (not the start-up before it), and only once a few of them have run; the
+    bar ends its line when the count is complete, so that what is printed next starts on
+    its own line."""
 
-    def __init__(self, quiet: bool, delay: float = 2.0):
-        self.quiet, self.delay = quiet, delay
+    def __init__(self, quiet: bool, delay: float = 2.0, unit: str = "steps"):
+        self.quiet, self.delay, self.unit = quiet, delay, unit
         self.t0 = time.perf_counter()
         self.last = 0.0
+        self.first = None               # (time, count) of the first call
+        self.total = None               # the count's total, as last reported
         self.shown = False
 
     def __call__(self, done: int, total: int):
+        now = time.perf_counter()
+        if self.first is None:
+            self.first = (now, done)
+        self.total = total
         if self.quiet:
             return
-        now = time.perf_counter()
         if now - self.t0 < self.delay or (now - self.last < 0.25 and done < total):
             return
         self.last = now
-        frac = done / total
-        bar = "#" * int(30 * frac)
-        eta = (now - self.t0) * (1 - frac) / max(frac, 1e-9)
-        sys.stderr.write(f"\r[{bar:<30}] {done}/{total} steps, {eta:5.0f} s left")
+        bar = "#" * int(30 * done / total)
+        t1, n1 = self.first
+        counted = done - n1
+        if done >= total:
+            left = "done"
+        elif counted >= max(5, total // 100) and now - t1 > 0.5:
+            left = f"{(now - t1) * (total - done) / counted:5.0f} s left"
+        else:
+            left = "estimating"
+        sys.stderr.write(f"\r[{bar:<30}] {done}/{total} {self.unit}, {left:<12}")
+        if done >= total:
+            sys.stderr.write("\n")
         sys.stderr.flush()
-        self.shown = True
+        self.shown = done < total
 
     def close(self):
+        """End the bar's line if it is still open (a run that stopped before its end)."""
         if self.shown:
             sys.stderr.write("\n")
+            self.shown = False
 
 
 class Stop:

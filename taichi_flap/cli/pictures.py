@@ -151,7 +151,7 @@ def render(args) -> int:
     size = args.size or (opts.size if opts else (1280, 720))
     out = Path(args.out) if args.out else Path(args.run_dir) / pictures.VIDEO
     frames = pictures.video_frames(args.run_dir, opts.every if opts else None)
-    bar = Progress(args.quiet)
+    bar = Progress(args.quiet, unit="frames")
     t0 = time.perf_counter()
     frames_dir = out.parent / "frames" if args.png else None
     try:

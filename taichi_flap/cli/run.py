@@ -112,5 +112,10 @@ def main(args) -> int:
                     f"M = {s['mean_M']:.3e} N m")
         else:
             what = f"{s.get('seconds_per_period', 0):.2f} s per period"
-        print(f"{sc.name}: {s['steps']} steps in {s['wall_time_s']:.1f} s; {what}; wrote {outdir}/")
+        # the bar counts every step taken, a butterfly's warm-up with them; the summary the
+        # recorded ones
+        warm = (f" ({bar.total} with the warm-up)" if bar.total and bar.total != s["steps"]
+                else "")
+        print(f"{sc.name}: {s['steps']} recorded steps{warm} in {s['wall_time_s']:.1f} s; "
+              f"{what}; wrote {outdir}/")
     return 0

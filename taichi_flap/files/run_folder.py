@@ -193,7 +193,7 @@ def claim(outdir, name: str, overwrite: bool = False, resume: bool = False) -> F
             state = ("a complete run" if manifest is not None and manifest.get("complete")
                      else "an unfinished run" if manifest is not None else "a run")
             raise OutputError(f"{out} holds {state}: add --overwrite to replace it{how}, or "
-                              "choose another folder")
+                              "keep it and write elsewhere with -o DIR")
         gone = sorted(f for f in present if (f in listed or _ours(f)) and f != MANIFEST)
         try:
             for rel in gone + ([MANIFEST] if MANIFEST in present else []):   # manifest last

@@ -152,9 +152,11 @@ def _result_line(m: str, a: dict) -> str:
 def execute(p: Plan, workers: int | None = None, quiet: bool = False, executor=None,
             err=None) -> int:
     """Run a planned study and write its files. Returns the exit status: 0, or 1 when a level
-    failed (its values are left out; the files are still written)."""
+    failed (its values are left out; the files are still written). The progress and notes go
+    to ``err`` (stderr), the results to stdout."""
     err = err or sys.stderr
     say = (lambda s: None) if quiet else (lambda s: print(s, file=err, flush=True))
+    tell = (lambda s: None) if quiet else (lambda s: print(s, flush=True))
     for n in p.notes:
         say(f"note: {n}")
 
@@ -173,8 +175,8 @@ def execute(p: Plan, workers: int | None = None, quiet: bool = False, executor=N
     for n in notes:
         say(f"note: {n}")
     for m, a in doc["metrics"].items():
-        say(_result_line(m, a))
+        tell(_result_line(m, a))
     for w in doc["warnings"]:
         print(f"warning: {w}", file=err)
-    say(f"wrote {p.outdir}/convergence.csv, convergence.json, convergence.png")
+    tell(f"wrote {p.outdir}/convergence.csv, convergence.json, convergence.png")
     return 1 if any(oc.error is not None for oc in outcomes) else 0

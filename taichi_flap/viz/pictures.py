@@ -52,8 +52,8 @@ def video_frames(run_dir, every: float | None) -> list[Path]:
 def after_run(outdir, opts: OutputOptions) -> list[str]:
     """The fields at opts.field.times and the video of opts.video in a run's folder. What
     cannot be made is one line on stderr each (even for a quiet run: they are warnings) and
-    in the list returned, not an error: a machine without a Vulkan device gets no video
-    (``render --matplotlib`` makes it there), a field that would have too many points is
+    in the list returned, not an error: a machine without a Vulkan device gets its video from
+    the Matplotlib renderer (one line says so), a field that would have too many points is
     skipped, and so are the times after a run that stopped early."""
     outdir = Path(outdir)
     notes = []
@@ -69,12 +69,15 @@ def after_run(outdir, opts: OutputOptions) -> list[str]:
     if opts.video is not None:
         from . import render
 
+        frames = video_frames(outdir, opts.video.every)
         try:
-            render.video(video_frames(outdir, opts.video.every), outdir / VIDEO, opts.video.fps,
-                         opts.video.size)
-        except render.Unavailable as exc:
-            notes.append(f"{exc}: no video written; `python -m taichi_flap render {outdir} "
-                         "--matplotlib` makes it with Matplotlib")
+            try:
+                render.video(frames, outdir / VIDEO, opts.video.fps, opts.video.size)
+            except render.Unavailable as exc:
+                # the same picture, slower: the main job writes its video on any machine
+                notes.append(f"{exc}: the video is drawn with Matplotlib instead (slower)")
+                render.video(frames, outdir / VIDEO, opts.video.fps, opts.video.size,
+                             backend="matplotlib")
         except (RuntimeError, ValueError) as exc:     # ffmpeg missing or failing, and such
             notes.append(f"no video written: {str(exc)[:200]}")
     for note in notes:                  # warnings: printed even when quiet

@@ -248,6 +248,16 @@ def _window(size):
 _REGISTERED: list = []
 
 
+def ggui_unavailable() -> str | None:
+    """Why this process cannot open an offscreen GGUI window (no Vulkan device), or None
+    when it can."""
+    try:
+        _window((64, 48))
+    except Unavailable as exc:
+        return str(exc)
+    return None
+
+
 def _close_windows():
     """Close the window from a scratch folder: GGUI's Dear ImGui writes its imgui.ini into
     the working directory when a window closes, and a run must leave nothing but its
