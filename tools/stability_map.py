@@ -63,9 +63,6 @@ def figure(path: Path, rows: list[dict], factors, zetas, rigid_abs: float, flap_
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from taichi_flap.core.output import atomic_write
-
     from matplotlib.colors import LogNorm
 
     A = np.array([[next(r["mu1_abs"] for r in rows if r["K_factor"] == f and r["zeta"] == z)
@@ -101,6 +98,15 @@ def figure(path: Path, rows: list[dict], factors, zetas, rigid_abs: float, flap_
     top.set_xticklabels([f"{ratio[f]:.2f}" for f in factors])
     top.set_xlabel(f"f_n,air / f (f = {flap_hz:.2f} Hz)")
     ax.legend(loc="lower right", fontsize=8)
+    _save(fig, path)
+
+
+def _save(fig, path: Path) -> None:
+    """The figure as a PNG at path, written atomically, and closed."""
+    import matplotlib.pyplot as plt
+
+    from taichi_flap.core.output import atomic_write
+
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
@@ -116,8 +122,6 @@ def _line(path: Path, rows: list[dict], factors, zeta: float, rigid_abs: float,
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from taichi_flap.core.output import atomic_write
 
     by = {r["K_factor"]: r for r in rows if r["zeta"] == zeta}
     ratio = np.array([by[f]["fn_air_over_f"] for f in factors])
@@ -137,11 +141,7 @@ def _line(path: Path, rows: list[dict], factors, zeta: float, rigid_abs: float,
     top.set_xticklabels([f"{f:g}" for f in factors], fontsize=8)
     top.set_xlabel(f"K / K_paper (K_paper = {k_paper:.1e} N m/rad), zeta = {zeta:g}")
     ax.legend(loc="lower right", fontsize=8)
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    plt.close(fig)
-    atomic_write(path, buf.getvalue())
+    _save(fig, path)
 
 
 def main(argv=None) -> int:

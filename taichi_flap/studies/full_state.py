@@ -266,7 +266,8 @@ def tangent_along(path: str, executor, overrides: dict | None = None, periods: i
                       "state's tangent map (central differences a period at a time)",
             "states": [f"{arr}[{i}]" for arr, i, _ in lay.body], "fd_step": h,
             "fd_step_first": h_first,
-            "periods": out, "flights": periods * (2 * lay.n_body + 1), "error": error,
+            "periods": out, "error": error,
+            "flights": (len(out) + (error is not None)) * (2 * lay.n_body + 1),
             "wall_s": round(time.perf_counter() - t0, 1)}
 
 
