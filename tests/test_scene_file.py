@@ -150,6 +150,12 @@ def test_bad_files_exit_2_with_one_short_line(tmp_path, capsys, name):
     ("outline_flap.yaml", "frequency: 10.4", "frequency: 1e-307", ["too extreme"]),
     ("validation/heave_k0.1.yaml", "free: false", "free: false, periods: 1",
      ["too extreme"]),
+    # ... and a long harmonic list, which made the load take 14 s (each harmonic adds to the
+    # checks over the period as well as to every step)
+    ("tethered_camber.yaml", "cos: [-2.84, 0.21,", "cos: [" + "0.1, " * 1700 + "-2.84, 0.21,",
+     ["front_deg.cos", "1705 harmonics", "at most 64"]),
+    ("tethered.yaml", "cos: [-30.0]", "cos: [" + "0.0, " * 64 + "-30.0]",
+     ["th_a.cos", "65 harmonics", "at most 64"]),
 ])
 def test_extreme_values_in_shipped_scenes(tmp_path, capsys, scene_name, old, new, needles):
     text = (SCENES / scene_name).read_text()

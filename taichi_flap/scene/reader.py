@@ -123,6 +123,11 @@ def scene_name(data: dict, r: Reader) -> str:
     return name
 
 
+# harmonics of a series at most: each is evaluated at every step, and the loader checks a
+# series over its period at a number of points that grows with them (docs/scenes.md)
+HARMONICS_MAX = 64
+
+
 def harmonics(r: Reader, d: dict, key: str, unit: str, scale: float):
     """(mean, cos, sin) of a {mean, cos, sin} mapping given in ``unit``, times ``scale``."""
     r.only(d, key, {"mean", "cos", "sin"})
@@ -133,6 +138,9 @@ def harmonics(r: Reader, d: dict, key: str, unit: str, scale: float):
         if not isinstance(v, list):
             r.fail(f"{key}.{part}", f"expected a list of amplitudes in {unit} (harmonics 1, 2, "
                                     "...)")
+        if len(v) > HARMONICS_MAX:
+            r.fail(f"{key}.{part}", f"{len(v)} harmonics: at most {HARMONICS_MAX} (each adds "
+                                    "to the work of every step)")
         parts.append(tuple(scale * r.num({f"{part}[{i}]": x}, f"{key}.{part}[{i}]")
                            for i, x in enumerate(v)))
     return mean, parts[0], parts[1]
