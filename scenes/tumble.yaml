@@ -10,7 +10,8 @@
 # the half model's mirror plane at the bottom of this larger stroke).
 # The thorax starts level-ish at 1 m/s; two warm-up periods with the thorax moving at that
 # velocity form the wake, then it is released. This scene is not trimmed (its trimmed orbit
-# is scenes/periodic_flight.yaml, found from scenes/free_flight.yaml by `trim`, docs/periodic.md), and the paper
+# is scenes/periodic_flight.yaml, found from this scene by `trim`, docs/periodic.md; the main
+# scene, scenes/free_flight.yaml, is the orbit `trim scenes/tumble.yaml` finds in one command), and the paper
 # finds the flight unstable: with the butterfly's default load
 # model (the pressure jump along each panel's normal) it pitches up and over, from +20 deg to
 # about +104 deg over the first period and through a somersault in the second; with
@@ -48,3 +49,16 @@ output:
   field: {plane: xz, y: [-0.12, 0.0], slices: 7, spacing: 0.004, times: [0.0, 0.024]}
   video: {fps: 30, every: 0.0024, size: [1280, 720]}
   vtk: true
+# The periodic-orbit search of section 3.1 (`python -m taichi_flap trim`, docs/periodic.md):
+# the abdomen's mean, the stroke's and the feathering's means and amplitudes, the feathering's
+# phase and the lead-lag in phase with the stroke (which tilts the stroke plane: thrust),
+# and the initial thorax state (x and z are cyclic), within these bounds (deg, m/s, deg/s)
+search:
+  joints: {th_a.mean: [-40.0, 40.0], beta.mean: [-10.0, 40.0], beta.cos1: [55.0, 85.0],
+           th.mean: [-20.0, 30.0], th.cos1: [0.0, 40.0], th.sin1: [-30.0, 30.0],
+           eta.cos1: [-20.0, 20.0]}
+  thorax: {pitch_deg: [-40.0, 80.0], xd: [0.2, 3.0], zd: [-1.5, 1.5],
+           pitch_rate_deg: [-3000.0, 3000.0]}
+  # each stage of a round (the initial state alone, then every parameter) at most
+  evaluations: 100
+  rounds: 3

@@ -200,7 +200,7 @@ def test_compare_overlays_runs_and_rejects_what_is_not_a_butterfly_run(tmp_path,
     that is not a run, or a single run, exits 2 with one line."""
     from taichi_flap import api, scene as scene_mod
 
-    base = scene_mod.merge(yaml.safe_load((SCENES / "free_flight.yaml").read_text()),
+    base = scene_mod.merge(yaml.safe_load((SCENES / "tumble.yaml").read_text()),
                            {"fluid": {"density": 0.0},
                             "time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0},
                             "wake": {"shed_per_period": 20}})

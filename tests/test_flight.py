@@ -89,7 +89,7 @@ def test_free_flight_scene_runs_and_records_the_thorax(tmp_path):
     a second period this untrimmed flight somersaults, and at 100 steps a period that
     tumble, 14 rad, hangs on the last bits of the arithmetic)."""
     p = tmp_path / "free.yaml"
-    d = yaml.safe_load((SCENES / "free_flight.yaml").read_text())
+    d = yaml.safe_load((SCENES / "tumble.yaml").read_text())
     d["time"] = {"steps_per_period": 100, "periods": 1, "warmup_periods": 1}
     p.write_text(yaml.safe_dump(d))
     out = tmp_path / "out"
@@ -169,7 +169,7 @@ def test_tethered_aerodynamic_readings_are_the_engines_loads_on_both_wings():
 
 
 def test_free_flight_starts_from_the_scenes_thorax_state_without_warm_up():
-    sc = scene.load(SCENES / "free_flight.yaml",
+    sc = scene.load(SCENES / "tumble.yaml",
                     {"time": {"steps_per_period": 20, "periods": 1, "warmup_periods": 0},
                      "wake": {"shed_per_period": 20}})
     row = flight.run(sc).table[0]
@@ -196,7 +196,7 @@ def test_free_flight_in_vacuum_puts_the_centre_of_mass_on_a_parabola():
     forces), to the integrator's second order: within 1e-5 m after one period of 200 steps
     (measured 6e-7 m)."""
     from taichi_flap.butterfly import multibody as mb
-    sc = scene.load(SCENES / "free_flight.yaml",
+    sc = scene.load(SCENES / "tumble.yaml",
                     {"fluid": {"density": 0.0},
                      "time": {"steps_per_period": 200, "periods": 1, "warmup_periods": 0}})
     run = flight.run(sc)

@@ -17,7 +17,7 @@ from taichi_flap.engine import trajectory
 from taichi_flap.scene import search_block
 from taichi_flap.studies import period_map, runner, trim
 
-FREE = SCENES / "free_flight.yaml"
+FREE = SCENES / "tumble.yaml"
 PERIODIC = SCENES / "periodic_flight.yaml"
 
 
@@ -176,7 +176,7 @@ def test_parallel_and_serial_searches_give_the_same_cost():
 
 
 def test_the_shipped_orbit_repeats_its_state_after_a_period():
-    """scenes/periodic_flight.yaml (trim's result on free_flight.yaml), flown alone for one
+    """scenes/periodic_flight.yaml (trim's result on tumble.yaml), flown alone for one
     period: |dz| < 1 mm, |d pitch| < 1 deg, |d xd|, |d zd| < 0.02 m/s, |d pitch rate| < 30
     deg/s, mean forward speed > 0.5 m/s."""
     sc = scene.load(PERIODIC, {"time": {"periods": 1}, "output": None})

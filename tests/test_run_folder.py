@@ -126,7 +126,7 @@ SNAPSHOTS = {"output": {"snapshots": {"every": 0.0096}}}
 @pytest.mark.parametrize("scene,over,stop_at", [
     ("tethered.yaml", SNAPSHOTS, 25),       # stopped in the warm-up
     ("tethered.yaml", SNAPSHOTS, 61),       # in the recording, between snapshots
-    ("free_flight.yaml", {}, 55),           # in free flight (Heun)
+    ("tumble.yaml", {}, 55),                # in free flight (Heun)
     # strongly coupled, with a computed feedforward (its rigid run's 80 steps are the first
     # 80 calls of stop()); stopped after recorded step 20, whose t + dt is not 21 dt to the
     # bit

@@ -237,9 +237,9 @@ def test_in_free_flight_the_rigid_feedforward_flies_the_rigid_run():
     period, growing with the flight's instability)."""
     d = scene.merge({"time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1},
                      "wake": {"shed_per_period": 20}}, DOUBLE)
-    sc = scene.load(SCENES / "free_flight.yaml", d)
+    sc = scene.load(SCENES / "tumble.yaml", d)
     rigid = _table(flight.run(sc, coupling="strong"))
-    run = flight.run(scene.load(SCENES / "free_flight.yaml", scene.merge(d, {"torsion": {
+    run = flight.run(scene.load(SCENES / "tumble.yaml", scene.merge(d, {"torsion": {
         "feedforward": "rigid"}})))
     assert run.error is None
     t = _table(run)
@@ -256,7 +256,7 @@ def test_a_plain_function_monitor_stops_a_run_whose_feedforward_is_flown_first()
     run stops where the function says, 5 recorded steps in."""
     d = {"time": {"steps_per_period": 100, "periods": 1, "warmup_periods": 1},
          "wake": {"shed_per_period": 20}, "torsion": {"feedforward": "rigid"}}
-    sc = scene.load(SCENES / "free_flight.yaml", d)
+    sc = scene.load(SCENES / "tumble.yaml", d)
     run = flight.run(sc, monitor=lambda rows, table, partial, state: rows == 5)
     assert run.error is None and run.summary["interrupted"]
     assert run.table.shape[0] == 5

@@ -356,7 +356,7 @@ def test_mean_loads_converge_as_the_wake_is_shed_more_often_and_the_step_shrinks
 
 
 def test_the_free_flights_first_period_converges_as_the_wake_is_refined():
-    """Free flight (scenes/free_flight.yaml, untrimmed: it pitches up and over) released after
+    """Free flight (scenes/tumble.yaml, untrimmed: it pitches up and over) released after
     one warm-up period, 500 steps a period, a one-period wake: the thorax state after the
     first period with rows shed at T/20, T/50 and T/100. Pitch, height and climb rate move
     less from T/50 to T/100 than from T/20 to T/50, and every component (pitch, height,
@@ -367,7 +367,7 @@ def test_the_free_flights_first_period_converges_as_the_wake_is_refined():
 
     states = []
     for ns in (20, 50, 100):
-        sc = scene.load(SCENES / "free_flight.yaml",
+        sc = scene.load(SCENES / "tumble.yaml",
                         {"time": {"steps_per_period": 500, "periods": 1, "warmup_periods": 1},
                          "wake": {"periods": 1.0, "shed_per_period": ns}})
         run = flight.run(sc)

@@ -1,5 +1,7 @@
 # The orbit that one command finds from the untrimmed free flight (docs/periodic.md, "The rounds
-# and the wake's memory"): `python -m taichi_flap trim scenes/free_flight.yaml -o runs/trim_one`.
+# and the wake's memory"): `python -m taichi_flap trim scenes/tumble.yaml -o runs/trim_one` (the
+# untrimmed flight, then named scenes/free_flight.yaml). The main scene, scenes/free_flight.yaml,
+# is this orbit flown for 8 periods.
 # The periodic free flight found by `python -m taichi_flap trim scenes/free_flight.yaml`
 # (eq. (6)): J = 4.175e-04 after 239 evaluations;
 # residuals after one period (end - start): dz = -0.021 mm, d pitch = 0.901 deg, d xd = 0.0000 m/s,
