@@ -1,4 +1,5 @@
-# free_flight.yaml with the passive torsion wing of section 5.3: the feathering joint is a
+# The untrimmed flight (scenes/tumble.yaml; the main scene, scenes/free_flight.yaml, until
+# issue 28) with the passive torsion wing of section 5.3: the feathering joint is a
 # spring-damper (K = 6.0e-4 N m/rad, zeta = 0.7) about theta_d, driven by the rigid model's
 # feathering torque over its first recorded period (`feedforward: rigid`: that rigid run is
 # computed first), repeated every period. Undisturbed, it would fly the rigid model's path;

@@ -1,5 +1,5 @@
 # A periodic free flight (section 3), found in two trims (docs/periodic.md):
-#   python -m taichi_flap trim scenes/free_flight.yaml          (held trim, one periodic round)
+#   python -m taichi_flap trim scenes/tumble.yaml   (then free_flight.yaml; held trim, one periodic round)
 #   python -m taichi_flap trim scenes/periodic_flight_stage1.yaml   (its best; this scene)
 # The second trim's J = 1.176e-04 after 26 evaluations;
 # residuals after one period (end - start): dz = -0.085 mm, d pitch = -0.009 deg, d xd = 0.0000 m/s,

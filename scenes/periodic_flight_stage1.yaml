@@ -1,5 +1,5 @@
 # The start of the periodic-orbit search's second trim (docs/periodic.md): the best flight of
-# the first periodic round of `python -m taichi_flap trim scenes/free_flight.yaml` (one round
+# the first periodic round of `python -m taichi_flap trim scenes/tumble.yaml` (then free_flight.yaml) (one round
 # of every parameter at once, before the rounds had two stages; after its
 # held trim of the mean forces; J = 0.199, the pitch 17 deg off after a period), with the
 # warm-up path that flight flew. Its search frees only the initial state and the feathering's

@@ -2,7 +2,7 @@
 # and the wake's memory"): `python -m taichi_flap trim scenes/tumble.yaml -o runs/trim_one` (the
 # untrimmed flight, then named scenes/free_flight.yaml). The main scene, scenes/free_flight.yaml,
 # is this orbit flown for 8 periods.
-# The periodic free flight found by `python -m taichi_flap trim scenes/free_flight.yaml`
+# The periodic free flight found by `python -m taichi_flap trim scenes/free_flight.yaml` (now tumble.yaml)
 # (eq. (6)): J = 4.175e-04 after 239 evaluations;
 # residuals after one period (end - start): dz = -0.021 mm, d pitch = 0.901 deg, d xd = 0.0000 m/s,
 # d zd = -0.0025 m/s, d pitch rate = 2.99 deg/s; mean forward speed 1.042 m/s.
