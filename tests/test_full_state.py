@@ -113,10 +113,7 @@ def test_the_tangent_along_the_flight_is_the_odd_part_of_perturbed_flights():
     while the departure grows 190 times.) The body block alone, the same period's map from
     the orbit's wake, misses the second period by an order of magnitude: the perturbation's
     own wake, shed in the first period, acts in the second."""
-    sc = fs.flight_scene(SCENE, COARSE)
-    start = fs.section(sc, 1)
-    lay = fs.layout(sc, start)
-    s0 = fs.pack(start, lay)
+    sc, start, lay, s0 = fs.orbit_section(SCENE, COARSE)
     delta = 1e-8
     e = np.zeros(lay.size)
     e[0] = 1.0                                            # pitch, in radians

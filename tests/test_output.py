@@ -27,3 +27,16 @@ def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(tmp_path, mon
         output.atomic_write(p, "new,partial")
     assert p.read_text() == "old,complete\n"
     assert os.listdir(tmp_path) == ["timeseries.csv"]
+
+
+def test_write_csv_writes_the_rows_under_their_header_and_leaves_out_other_keys(tmp_path):
+    import csv
+
+    rows = [{"name": "a", "abs": 1.5, "modes": [1, 2]}, {"name": "b", "abs": 0.25}]
+    output.write_csv(tmp_path / "t.csv", rows, ["name", "abs"])
+    with open(tmp_path / "t.csv", newline="") as f:
+        got = list(csv.DictReader(f))
+    assert got == [{"name": "a", "abs": "1.5"}, {"name": "b", "abs": "0.25"}]
+    output.write_csv(tmp_path / "u.csv", rows[1:])        # the first row's keys by default
+    assert (tmp_path / "u.csv").read_text() == "name,abs\nb,0.25\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "u.csv"]

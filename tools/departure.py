@@ -22,8 +22,6 @@ wing and amplitude, the periods to 3, 10 deg and to departure ("> N": not within
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import json
 import math
 import sys
@@ -82,7 +80,7 @@ def main(argv=None) -> int:
     ap.add_argument("-o", "--out", default=str(ROOT / "runs" / "departure"))
     args = ap.parse_args(argv)
     from taichi_flap import scene
-    from taichi_flap.core.output import atomic_write
+    from taichi_flap.core.output import atomic_write, write_csv
     from taichi_flap.studies import runner, stability
 
     out = Path(args.out)
@@ -134,11 +132,7 @@ def main(argv=None) -> int:
                               "wall_s": round(time.perf_counter() - t0, 1)}
         print(f"{wing}: {doc['wings'][wing]['wall_s']:.0f} s", flush=True)
     ex.close()
-    buf = io.StringIO()
-    wr = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
-    wr.writeheader()
-    wr.writerows(rows)
-    atomic_write(out / "departure.csv", buf.getvalue())
+    write_csv(out / "departure.csv", rows)
     atomic_write(out / "departure.json", json.dumps(doc, indent=2) + "\n")
     print(f"wrote {out / 'departure.csv'}")
     return 0

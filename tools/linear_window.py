@@ -83,7 +83,6 @@ def main(argv=None) -> int:
 
 def whole(args) -> int:
     """The flights against the whole system's tangent along the flight (--whole)."""
-    from taichi_flap.core import runtime
     from taichi_flap.studies import full_state as fs, runner
 
     ex = runner.executor_for(args.workers)
@@ -92,11 +91,7 @@ def whole(args) -> int:
     lam, vec = np.linalg.eig(phi[0])
     lead = int(np.argmax(np.abs(lam)))
     d = np.real(vec[:, lead]) / np.linalg.norm(np.real(vec[:, lead]))
-    sc = fs.flight_scene(str(SCENE), None)
-    runtime.ensure(sc.arch, quiet=True)
-    start = fs.section(sc, 1)
-    lay = fs.layout(sc, start)
-    s0 = fs.pack(start, lay)
+    sc, start, lay, s0 = fs.orbit_section(str(SCENE))
     e = np.zeros(lay.size)
     e[:lay.n_body] = args.delta * d
     threads = getattr(ex, "threads", None)

@@ -22,8 +22,6 @@ from __future__ import annotations
 
 import argparse
 import copy
-import csv
-import io
 import json
 import sys
 import time
@@ -111,7 +109,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     import yaml
 
-    from taichi_flap.core.output import atomic_write
+    from taichi_flap.core.output import atomic_write, write_csv
     from taichi_flap.studies import periodic, runner
 
     out = Path(args.out)
@@ -167,12 +165,8 @@ def main(argv=None) -> int:
               f"({row['wall_s']:.0f} s) {row['errors'] or ''}", flush=True)
         atomic_write(doc, json.dumps(rows, indent=2) + "\n")
     ex.close()
-    buf = io.StringIO()
-    keys = [k for k in rows[0] if not k.endswith("_modes") and k != "errors"]
-    wr = csv.DictWriter(buf, fieldnames=keys, extrasaction="ignore", lineterminator="\n")
-    wr.writeheader()
-    wr.writerows(rows)
-    atomic_write(out / "family.csv", buf.getvalue())
+    write_csv(out / "family.csv", rows,
+              [k for k in rows[0] if not k.endswith("_modes") and k != "errors"])
     print("| orbit | change | periodic | rigid abs(mu) | torsion abs(mu) | stabilised |")
     for r in rows:
         print(f"| {r['name']} | {r['change']} | {r['periodic']} | {_num(r['rigid_abs'])} | "

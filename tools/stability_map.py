@@ -154,7 +154,7 @@ def main(argv=None) -> int:
                     help="redraw OUTDIR/stability_map.png from its CSV (no flights)")
     args = ap.parse_args(argv)
     from taichi_flap import scene
-    from taichi_flap.core.output import atomic_write
+    from taichi_flap.core.output import atomic_write, write_csv
     from taichi_flap.studies import runner, stability
     from taichi_flap.studies.period_map import feedforward_table
 
@@ -195,11 +195,7 @@ def main(argv=None) -> int:
             mus = ", ".join(f"{m['abs']:.4f}" for m in block["modes"][:MODES])
             print(f" {f:9.3g}  {z:4.2f}  {row['fn_air_over_f']:9.3f}  {row['zeta_air']:8.3f}"
                   f"   {mus:32s} {block['wall_s']:6.0f}", flush=True)
-            buf = io.StringIO()
-            wr = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
-            wr.writeheader()
-            wr.writerows(rows)
-            atomic_write(out / "stability_map.csv", buf.getvalue())   # after every point
+            write_csv(out / "stability_map.csv", rows)   # after every point
     ex.close()
     figure(out / "stability_map.png", rows, args.k_factors, args.zetas, rigid_abs,
            1.0 / sc0.period, sc0.torsion.stiffness, sc0.torsion.damping_ratio)

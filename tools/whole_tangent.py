@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import io
 import sys
 import time
 from pathlib import Path
@@ -87,16 +86,11 @@ def tangent_rows(name, ex, periods: int) -> list[dict]:
 def newton(ex, coarse: bool) -> int:
     from scipy.sparse.linalg import LinearOperator, gmres
 
-    from taichi_flap.core import runtime
     from taichi_flap.studies import full_state as fs
 
     over = {"time": {"steps_per_period": 100}} if coarse else None
-    sc = fs.flight_scene(SCENE, over)
-    runtime.ensure(sc.arch, quiet=True)
-    template = fs.section(sc, 1)
-    lay = fs.layout(sc, template)
+    sc, template, lay, s0 = fs.orbit_section(SCENE, over)
     mask = fs.primary(lay)
-    s0 = fs.pack(template, lay)
     threads = getattr(ex, "threads", None)
 
     def P(v):
@@ -142,7 +136,7 @@ def main(argv=None) -> int:
     ap.add_argument("--coarse", action="store_true", help="--newton: 100 steps a period")
     ap.add_argument("-o", "--out", default=str(ROOT / "runs" / "whole_tangent"))
     args = ap.parse_args(argv)
-    from taichi_flap.core.output import atomic_write
+    from taichi_flap.core.output import write_csv
     from taichi_flap.studies import runner
 
     if args.newton:
@@ -178,12 +172,8 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     rows.sort(key=lambda r: (list(VARIANTS).index(r["variant"]), r["period"]))
     names = [n for n in VARIANTS if any(r["variant"] == n for r in rows)]
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=["variant", "change", "period", "dominant_abs",
-                                         "growth_per_period", "norm", "wall_s"])
-    w.writeheader()
-    w.writerows(rows)
-    atomic_write(out / "whole_tangent.csv", buf.getvalue())
+    write_csv(out / "whole_tangent.csv", rows, ["variant", "change", "period", "dominant_abs",
+                                                "growth_per_period", "norm", "wall_s"])
     periods = max(r["period"] for r in rows)
     print("| variant | " + " | ".join(f"n = {n}" for n in range(1, periods + 1)) + " |")
     print("|---|" + "---|" * periods)

@@ -33,6 +33,19 @@ def atomic_write(path, data: str | bytes) -> None:
         raise
 
 
+def write_csv(path, rows: list[dict], fields: list[str] | None = None) -> None:
+    """rows (dicts) as a CSV with a header at ``path``, atomically: ``fields`` its columns
+    (default: the first row's keys; keys of a row not among them are left out)."""
+    import csv
+
+    buf = io.StringIO()
+    wr = csv.DictWriter(buf, fieldnames=fields or list(rows[0]), extrasaction="ignore",
+                        lineterminator="\n")
+    wr.writeheader()
+    wr.writerows(rows)
+    atomic_write(path, buf.getvalue())
+
+
 def write_npz(path, arrays: dict) -> None:
     """An uncompressed .npz of ``arrays`` (name -> array-like), atomically."""
     buf = io.BytesIO()

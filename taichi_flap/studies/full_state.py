@@ -173,6 +173,18 @@ def flight_scene(path: str, overrides: dict | None):
     return dataclasses.replace(sc, periods=max(sc.periods, 2), output=None)
 
 
+def orbit_section(path: str, overrides: dict | None = None) -> tuple:
+    """(the map's scene, its checkpoint at the section, the state's layout, the state vector
+    there (layout.size,)): where the maps, the tangent and their checks start."""
+    from ..core import runtime
+
+    sc = flight_scene(path, overrides)
+    runtime.ensure(sc.arch, quiet=True)
+    template = section(sc, 1)
+    lay = layout(sc, template)
+    return sc, template, lay, pack(template, lay)
+
+
 def states_along(job) -> list:
     """A worker's flight from a state vector: job = (scene path, overrides, state vector,
     template checkpoint, layout, threads, periods) -> the state vectors at the section after
@@ -226,16 +238,10 @@ def tangent_along(path: str, executor, overrides: dict | None = None, periods: i
     body's departure after n periods from a unit departure at the section), its eigenvalues,
     their moduli to the power 1/n (the growth a period), and the primary norm of each column;
     ``error`` says which period's flight failed (the periods before it are kept), else None."""
-    from ..core import runtime
-
-    sc = flight_scene(path, overrides)
-    runtime.ensure(sc.arch, quiet=True)
     t0 = time.perf_counter()
-    template = section(sc, 1)
-    lay = layout(sc, template)
+    sc, template, lay, s = orbit_section(path, overrides)
     mask = primary(lay)
     threads = getattr(executor, "threads", None)
-    s = pack(template, lay)
     W = np.zeros((lay.size, lay.n_body))
     W[:lay.n_body] = np.eye(lay.n_body)
     out, error = [], None
@@ -305,14 +311,8 @@ def multipliers(path: str, executor, overrides: dict | None = None, k: int = 8,
     state at the section after the warm-up), as the floquet command's JSON block. h: the
     difference step, in the state's scales (docs/periodic.md: the map is linear from 1e-10
     to 1e-4, rounding's amplified floor below). progress: subspace_iteration's."""
-    from ..core import runtime
-
-    sc = flight_scene(path, overrides)
-    runtime.ensure(sc.arch, quiet=True)
     t0 = time.perf_counter()
-    template = section(sc, 1)
-    lay = layout(sc, template)
-    s0 = pack(template, lay)
+    sc, template, lay, s0 = orbit_section(path, overrides)
     threads = getattr(executor, "threads", None)
     job = lambda v: (path, overrides, v, template, lay, threads)
     flights = [0]
