@@ -12,9 +12,10 @@
 # over the periods (docs/periodic.md, "Departure").
 # What the run saves besides its time series (docs/scenes.md, "output"): the vortex system
 # every T/20 (snapshots/, with ParaView files: open snapshots.pvd), the flow field like
-# Fig. 6 at the start and in the middle of the first downstroke (7 slices through the depth
-# y = -0.12 .. 0 m, the image side of the solved left wing; fields/), and a video of the
-# wake every T/20 (wake.mp4; drawn with GGUI on a Vulkan device, else with Matplotlib).
+# Fig. 6 at the start and in the middle of the first downstroke (4 slices through the depth
+# y = -0.12 .. 0 m, the image side of the solved left wing, a panel each; fields/; the
+# paper's own Fig. 6 case is scenes/fig6.yaml), and a video of the wake every T/20
+# (wake.mp4; drawn with GGUI on a Vulkan device, else with Matplotlib).
 name: free_flight
 model: butterfly
 preset: parantica_sita
@@ -79,7 +80,7 @@ output:
   field:
     plane: xz
     y: [-0.12, 0.0]
-    slices: 7
+    slices: 4
     spacing: 0.004
     times: [0.0, 0.024]
   video:

@@ -197,6 +197,75 @@ def test_the_field_command_takes_the_papers_depth(run_dir, tmp_path, capsys):
     assert "fig6.png" in capsys.readouterr().out
 
 
+def test_the_default_frame_is_the_butterflys_surroundings_not_its_wake(snap):
+    """Fig. 6 frames the butterfly: by default the plane spans the box of the wing and body
+    (both halves) and PAD times its size around it; the wake, 0.15 m of it behind a
+    tethered butterfly at 1.54 m/s after a period and a half, reaches beyond."""
+    g = field.grid(FieldSpec(plane="xz"), snap)
+    near, every = field.body_points(snap), field.lattice_points(snap)
+    size = float(np.ptp(near, axis=1).max())
+    for axis, coords in ((0, g.u), (2, g.v)):
+        spacing = coords[1] - coords[0]
+        assert coords[0] == pytest.approx(near[axis].min() - field.PAD * size)
+        assert coords[-1] > near[axis].max() + field.PAD * size - spacing
+    assert every[0].min() < g.u[0] - 0.05                  # the wake's far end is left out
+    # the depth: the image side of the butterfly, from its largest |y| to the mirror plane
+    assert g.depth[0] == pytest.approx(-np.abs(near[1]).max()) and g.depth[-1] == 0.0
+
+
+def test_the_picture_has_a_panel_a_slice_and_caps_only_the_fastest_arrows(run_dir, snap,
+                                                                           tmp_path):
+    from PIL import Image
+
+    from taichi_flap.viz import field_figure
+
+    spec = FieldSpec(plane="xz", depth=(-0.12, 0.0), slices=3, spacing=0.005)
+    values = field.evaluate(snap, spec)
+    n = field_figure.draw(values, snap, tmp_path / "f.png")
+    with Image.open(tmp_path / "f.png") as im:
+        assert im.text["panels"] == "3" and im.text["arrows"] == str(n)
+        capped = int(im.text["capped"])
+    # the key is the round speed at or below the 90th percentile: at most a tenth of the
+    # arrows are over it, and the capped ones, over CAP times it, fewer still
+    speed = np.hypot(values["velocity"][0], values["velocity"][2])
+    assert 0 < capped < 0.1 * n
+    assert capped == int(np.sum(speed > field_figure.CAP * float(
+        field_figure._round_speed(np.percentile(speed[speed > 0], 90)))))
+
+
+def test_many_slices_are_shown_as_at_most_max_panels_evenly_through_the_depth(snap, tmp_path):
+    from PIL import Image
+
+    from taichi_flap.viz import field_figure
+
+    values = field.evaluate(snap, FieldSpec(plane="xz", depth=(-0.12, 0.0), slices=20,
+                                            spacing=0.01))
+    n = field_figure.draw(values, snap, tmp_path / "many.png")
+    with Image.open(tmp_path / "many.png") as im:
+        assert im.text["panels"] == str(field_figure.MAX_PANELS)
+        assert im.text["arrows"] == str(n) == str(values["points"][0].size)   # all 20 counted
+
+
+def test_the_title_names_the_mainstream():
+    from taichi_flap.viz.field_figure import _mainstream
+
+    assert _mainstream([-1.0, 0.0, 0.0]) == "mainstream 1 m/s along -x"
+    assert _mainstream([0.0, 0.0, 2.5]) == "mainstream 2.5 m/s along +z"
+    assert _mainstream([0.0, 0.0, 0.0]).startswith("still air (no mainstream)")
+
+
+def test_the_field_command_draws_the_slice_the_user_picks(run_dir, tmp_path, capsys):
+    from PIL import Image
+
+    rc = cli.main(["field", str(run_dir), "--time", "0.048", "--slice", "-0.03",
+                   "--spacing", "0.005", "-o", str(tmp_path / "one.png")])
+    assert rc == 0
+    with np.load(tmp_path / "field_0.048000.npz") as z:
+        assert np.array_equal(z["depth"], [-0.03])
+    with Image.open(tmp_path / "one.png") as im:
+        assert im.text["panels"] == "1"
+
+
 def test_an_arrow_points_from_its_lattice_point_to_its_tip():
     from taichi_flap.viz.field_figure import arrows
 

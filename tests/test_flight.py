@@ -96,6 +96,10 @@ def test_free_flight_scene_runs_and_records_the_thorax(tmp_path):
     assert cli.main(["run", str(p), "-o", str(out), "--quiet"]) == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["error"] is None and len(s["period_states"]) == 2
+    # untrimmed: 1.55 rad of pitch-up in the period, so it does not repeat its first period
+    # and departs at that period's end
+    d = s["departure"]
+    assert d["departed"] and d["by"] == "pitch" and d["periods_on_orbit"] == pytest.approx(1.0)
     # the scene's output block: snapshots every T/20 (and the video's T/40 between them:
     # 41 over the period), two Fig. 6 fields, the video and the ParaView collection
     assert len(list((out / "snapshots").glob("*.npz"))) == 41

@@ -130,7 +130,7 @@ SNAPSHOTS = {"output": {"snapshots": {"every": 0.0096}}}
     # strongly coupled, with a computed feedforward (its rigid run's 80 steps are the first
     # 80 calls of stop()); stopped after recorded step 20, whose t + dt is not 21 dt to the
     # bit
-    ("free_flight_torsion.yaml", {}, 80 + 61),
+    ("tumble_torsion.yaml", {}, 80 + 61),
 ])
 def test_a_resumed_butterfly_run_is_bitwise_the_uninterrupted_one(tmp_path, uninterrupted,
                                                                    scene, over, stop_at):
@@ -149,7 +149,7 @@ def test_a_stop_in_the_rigid_feedforwards_run_stops_the_torsion_run(tmp_path):
     the whole run, interrupted, with no rows and nothing to resume (no checkpoint)."""
     from taichi_flap.scene import read_yaml
 
-    raw = read_yaml(ROOT / "scenes" / "free_flight_torsion.yaml")
+    raw = read_yaml(ROOT / "scenes" / "tumble_torsion.yaml")
     raw.pop("output", None)
     res = api.run(raw, COARSE, outdir=tmp_path / "t", stop=_stop_after(5))
     assert res.interrupted and res.error is None and res.table.shape[0] == 0

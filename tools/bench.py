@@ -511,7 +511,13 @@ def bench_pictures(n_frames):
     api.run(ROOT / "scenes" / "tethered.yaml", over, outdir=out)
     paths = [p for _, p in snapshots.listing(out)]
     snap = snapshots.read(paths[len(paths) // 2])
-    spec = FieldSpec(plane="xz", depth=(-0.12, 0.0), slices=7, spacing=0.004)
+    # the whole lattice's box plus a tenth (the default frame before issue 28), so that the
+    # workload stays the one docs/performance.md measured
+    pts = field.lattice_points(snap)
+    lo, hi = pts.min(axis=1), pts.max(axis=1)
+    pad = 0.1 * float(np.max(hi - lo))
+    spec = FieldSpec(plane="xz", depth=(-0.12, 0.0), slices=7, spacing=0.004,
+                     extent=((lo[0] - pad, hi[0] + pad), (lo[2] - pad, hi[2] + pad)))
     field.evaluate(snap, spec)                                  # compile
     t0 = time.perf_counter()
     f = field.evaluate(snap, spec)

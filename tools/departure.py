@@ -32,9 +32,10 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+from taichi_flap.butterfly.departure import PITCH_LIMIT, height_limit  # noqa: E402
+
 SCENES = {"rigid": ROOT / "scenes" / "periodic_flight.yaml",
           "torsion": ROOT / "scenes" / "periodic_flight_torsion.yaml"}
-PITCH_LIMIT = math.radians(30.0)
 LEVELS_DEG = (3.0, 10.0)
 
 
@@ -93,7 +94,7 @@ def main(argv=None) -> int:
         t0 = time.perf_counter()
         sc, template, s0 = stability.release_of(scene.load(SCENES[wing]), ex)
         T = sc.period
-        y_tip = sc.planform.semispan + abs(sc.model.joint_W[1])
+        y_tip = height_limit(sc)
         t, p_ref, z_ref = ex.submit(fly, (sc, template, s0, args.periods, None, y_tip,
                                           threads)).result()
         ref = np.stack([p_ref, z_ref], axis=1)

@@ -5,11 +5,11 @@
                           [--torsion scenes/periodic_flight_torsion.yaml]
                           [--periods 10] [-o runs/fig15] [--workers 2]
 
-Departure (docs/butterfly.md, "Periodic flight"): the first time the thorax pitch differs from the
-orbit's by more than 30 deg, or its height from the orbit's by more than one wing length
-(y_tip, the wing's tip from the body axis), where the orbit is the rigid flight's first
-recorded period repeated with that period's drift. The periods flown before departure are
-t_departure / T (all of them when the flight never departs).
+Departure (taichi_flap/butterfly/departure.py; docs/butterfly.md, "Periodic flight"): the
+first time the thorax pitch differs from the orbit's by more than 30 deg, or its height from
+the orbit's by more than one wing length (y_tip, the wing's tip from the body axis), where
+the orbit is the rigid flight's first recorded period repeated. The periods flown before
+departure are t_departure / T (all of them when the flight never departs).
 
 Writes OUTDIR/rigid/ and OUTDIR/torsion/ (each run's outputs), OUTDIR/fig15.png (the x-z
 path, the pitch, the pitch acceleration and the feathering angle, like Fig. 15 (a)-(d)),
@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -29,7 +28,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-PITCH_LIMIT = math.radians(30.0)
 PAPER = {"rigid": "departs after about 4 periods",
          "torsion": "flies about 4 periods more than the rigid wing"}
 
@@ -44,42 +42,10 @@ def _fly(path: str, periods: int, folder: str, threads: int):
     return res.columns, res.table, res.error, res.summary["wall_time_s"]
 
 
-def orbit(cols, table, T: float):
-    """The orbit's z(t) and pitch(t) at any t >= 0: the first recorded period repeated with
-    its drift."""
+def _arrays(cols, table):
+    """A run's (t, z, pitch), each (rows,): s, m, rad."""
     idx = {c: i for i, c in enumerate(cols)}
-    t = table[:, idx["t"]]
-    m = int(np.searchsorted(t, T - 1e-12))
-    t1, z1, p1 = t[:m + 1], table[:m + 1, idx["z"]], table[:m + 1, idx["th_t"]]
-    dz, dp = z1[-1] - z1[0], p1[-1] - p1[0]
-
-    def at(tt):
-        k = np.floor(tt / T)
-        s = tt - k * T
-        return np.interp(s, t1, z1) + k * dz, np.interp(s, t1, p1) + k * dp
-    return at
-
-
-def departure(cols, table, ref, T: float, limit_z: float) -> dict:
-    idx = {c: i for i, c in enumerate(cols)}
-    t = table[:, idx["t"]]
-    z_o, p_o = ref(t)
-    dz = np.abs(table[:, idx["z"]] - z_o)
-    dp = np.abs(table[:, idx["th_t"]] - p_o)
-    off = np.nonzero((dz > limit_z) | (dp > PITCH_LIMIT))[0]
-    # how the deviation grows before any departure: its largest in each period
-    n = int(np.ceil(t[-1] / T - 1e-9))
-    per = [math.degrees(float(dp[(t >= k * T) & (t < (k + 1) * T + 1e-12)].max()))
-           for k in range(n)]
-    if off.size == 0:
-        return {"departed": False, "periods_on_orbit": float(t[-1] / T),
-                "max_dz_m": float(dz.max()), "max_dpitch_deg": math.degrees(dp.max()),
-                "max_dpitch_deg_per_period": per}
-    k = int(off[0])
-    return {"departed": True, "t_departure_s": float(t[k]), "periods_on_orbit": float(t[k] / T),
-            "by": "pitch" if dp[k] > PITCH_LIMIT else "height",
-            "max_dz_m": float(dz[:k + 1].max()), "max_dpitch_deg": math.degrees(dp[:k + 1].max()),
-            "max_dpitch_deg_per_period": per}
+    return table[:, idx["t"]], table[:, idx["z"]], table[:, idx["th_t"]]
 
 
 def main(argv=None) -> int:
@@ -92,13 +58,14 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     from taichi_flap.viz import plots
     from taichi_flap import scene
+    from taichi_flap.butterfly import departure
     from taichi_flap.core.output import atomic_write
     from taichi_flap.studies import runner
 
     out = Path(args.out)
     sc = scene.load(args.rigid)
     T = sc.period
-    y_tip = sc.planform.semispan + abs(sc.model.joint_W[1])
+    y_tip = departure.height_limit(sc)
     cases = {"rigid": args.rigid, "torsion": args.torsion}
     ex = runner.ProcessPool(args.workers)
     futs = {ex.submit(_fly, p, args.periods, str(out / k), ex.threads): k
@@ -107,13 +74,13 @@ def main(argv=None) -> int:
     for f in ex.as_completed(list(futs)):
         runs[futs[f]] = f.result()
     ex.close()
-    ref = orbit(runs["rigid"][0], runs["rigid"][1], T)
+    ref = departure.orbit(*_arrays(*runs["rigid"][:2]), T)
     doc = {"periods_flown": args.periods, "period_s": T,
            "departure": {"pitch_deg": 30.0, "height_m": y_tip}, "paper": PAPER}
     print(f"{'model':<9} {'periods on the orbit':>21} {'departs by':>11} {'wall s':>8}  paper")
     for k in ("rigid", "torsion"):
         cols, table, err, wall = runs[k]
-        d = departure(cols, table, ref, T, y_tip)
+        d = departure.departure(*_arrays(cols, table), T, y_tip, ref)
         d["error"], d["wall_s"] = err, wall
         doc[k] = d
         by = d.get("by", "-") if d["departed"] else "never"

@@ -1,6 +1,7 @@
 """What a butterfly run records: the time series' columns and their units, one row from a
 kept evaluation, and the run's summary (the paper's dimensionless numbers, the tethered
-loads' cycle statistics, the energy balance, a free flight's state at each period).
+loads' cycle statistics, the energy balance, a free flight's state at each period and its
+departure from its first period repeated).
 Plain functions over the recorded table (rows: steps, columns: columns(sc)); SI units.
 """
 from __future__ import annotations
@@ -11,6 +12,7 @@ import numpy as np
 
 from ..engine import camber
 from ..engine.simulate import first_harmonic
+from . import departure
 from . import multibody as mb
 from .config import ButterflyScene
 from .coupled import sensor
@@ -148,4 +150,8 @@ def summarise(sc, table, cols, wall, error, health=None) -> dict:
             states.append({"t": float(r[1]), **{c: float(r[idx[c]]) for c in
                                                 ("x", "z", "th_t", "xd", "zd", "th_t_d")}})
         out["period_states"] = states
+        if table.shape[0] >= 1:
+            out["departure"] = departure.departure(
+                table[:, idx["t"]], table[:, idx["z"]], table[:, idx["th_t"]], sc.period,
+                departure.height_limit(sc))
     return out

@@ -13,11 +13,14 @@ from .args import Progress, finite_float, positive_float, positive_int, size, sp
 
 FIELD_HELP = """\
 The flow field of a run's snapshot, like the paper's Fig. 6: arrows of the induced
-velocity (relative to the mainstream) at the lattice points of several parallel planes,
-overlaid through the depth, with the wing and body outlines at that instant and a scale
-arrow in m/s. The run must have snapshots (a scene's output.snapshots key); the defaults
-are its scene's output.field, else: plane xz, 7 slices from the image side of the
-lattice to y = 0 (Fig. 6: --y -0.12:0), extents the lattice's box, spacing a 60th of it.
+velocity (relative to the mainstream, which the title names) at the lattice points of
+parallel planes through the depth, one panel a plane (--slice D: the plane at depth D
+alone), on one arrow scale with the fastest arrows capped and marked, with the wing and
+body outlines at that instant and a key. The run must have snapshots (a scene's
+output.snapshots key); the defaults are its scene's output.field, else: plane xz, 7 slices
+from the image side of the butterfly to y = 0 (Fig. 6: --y -0.12:0), the in-plane extents
+the butterfly's surroundings (its box and 0.75 of its size around it, not the whole wake),
+spacing a 60th of them.
 
 Writes the figure and, beside it, field_T.npz (points, velocity (3, slices, n1, n2),
 m and m/s) and field_T.csv (slice, x, y, z, vx, vy, vz). Exit status: 0 done; 2 a bad
@@ -79,6 +82,9 @@ def add_field(sub) -> None:
                        help=f"the range of {axis}, m: the depth of the slices when {axis} is "
                             "the plane's normal, else the plane's extent")
     f.add_argument("--slices", type=positive_int, help="planes through the depth (default 7)")
+    f.add_argument("--slice", type=finite_float, metavar="D",
+                   help="one plane only, at depth D m along the normal (instead of --slices "
+                        "and the depth's range): one panel")
     f.add_argument("--spacing", type=positive_float, metavar="M",
                    help="between the arrows' lattice points, m")
     f.add_argument("-o", "--out", metavar="FIG.png", help="the figure (default RUN_DIR/fields/"
@@ -105,6 +111,8 @@ def field(args) -> int:
         spec, depth=ranges[c] or spec.depth,
         extent=(ranges[a] or spec.extent[0], ranges[b] or spec.extent[1]),
         slices=args.slices or spec.slices, spacing=args.spacing or spec.spacing)
+    if args.slice is not None:
+        spec = dataclasses.replace(spec, depth=(args.slice, args.slice), slices=1)
     folder = Path(args.out).parent if args.out else None
     try:
         done = pictures.field_picture(args.run_dir, args.time, spec, args.out, folder)

@@ -14,11 +14,13 @@ class FieldSpec:
 
     plane: the arrows' plane ("xz", "yz" or "xy"); its normal is the remaining axis.
     depth: (lo, hi) along the normal, m, of the first and last of ``slices`` planes (None:
-    for the normal y of a symmetric lattice its image side, from minus its largest |y| to 0,
-    as Fig. 6 shows the half opposite the solved wing; else the lattice's box). extent: ((lo, hi) or None) for the plane's first and
-    second axis, m (None: the lattice's box plus a margin). spacing: between the arrows'
-    lattice points, m (None: a 60th of the larger extent). times: when (s from the
-    recording's start) a run draws the field (each also a snapshot time).
+    for the normal y of a symmetric lattice the image side, from minus the butterfly's
+    largest |y| to 0, as Fig. 6 shows the half opposite the solved wing; else the box).
+    extent: ((lo, hi) or
+    None) for the plane's first and second axis, m (None: the butterfly's surroundings, the
+    box of its wing and body plus a margin: taichi_flap.viz.field.grid). spacing: between
+    the arrows' lattice points, m (None: a 60th of the larger extent). times: when (s from
+    the recording's start) a run draws the field (each also a snapshot time).
     """
 
     plane: str = "xz"

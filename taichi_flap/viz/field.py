@@ -22,6 +22,7 @@ from ..core.output import atomic_write, write_npz
 from ..files.output_options import FieldSpec
 
 MAX_POINTS = 2_000_000
+PAD = 0.75              # the default frame's margin, in the butterfly's (or wing's) size
 _MIRROR = np.array([1.0, -1.0, 1.0])
 
 
@@ -87,6 +88,20 @@ def lattice_points(snap: dict) -> np.ndarray:
     return pts
 
 
+def body_points(snap: dict) -> np.ndarray:
+    """The wing's vertices and the body's ellipsoids' boxes (3, k), m, with the mirror
+    images when symmetric: what the default field frames."""
+    parts = [snap["wing"].reshape(3, -1)]
+    for centre, s in zip(np.asarray(snap["body_centre"]).reshape(-1, 3),
+                         np.asarray(snap["body_axes"]).reshape(-1, 3)):
+        r = float(np.max(s))
+        parts.append(np.stack([centre - r, centre + r], axis=1))
+    pts = np.concatenate(parts, axis=1)
+    if snap["symmetric"]:
+        pts = np.concatenate([pts, _MIRROR[:, None] * pts], axis=1)
+    return pts
+
+
 @dataclass(frozen=True)
 class Grid:
     """The arrows' lattice: ``axes`` (a, b, normal) as 0..2 for x, y, z; coordinates ``u``
@@ -109,13 +124,14 @@ class Grid:
 
 def grid(spec: FieldSpec, snap: dict) -> Grid:
     """The lattice of ``spec`` for a snapshot; FieldError when it has no points or more than
-    MAX_POINTS. Defaults (module FieldSpec): the in-plane extents are the box of the
-    snapshot's vertices (images included) padded by a tenth of its size; the depth is the
-    image side, -max|coordinate| to 0, along y, else the box."""
+    MAX_POINTS. Defaults (module FieldSpec): the in-plane extents frame the butterfly (or
+    the wing): the box of its wing and body (images included) padded by PAD times its size,
+    not the whole wake; the depth is that box's image side, -max|y| to 0, along y of a
+    symmetric lattice, else the box."""
     a, b, c = spec.axes
-    pts = lattice_points(snap)
+    pts = body_points(snap)
     lo, hi = pts.min(axis=1), pts.max(axis=1)
-    pad = 0.1 * float(np.max(hi - lo))
+    pad = PAD * float(np.max(hi - lo))
     box = [(lo[k] - pad, hi[k] + pad) for k in range(3)]
     ext = [spec.extent[0] or box[a], spec.extent[1] or box[b]]
     spacing = spec.spacing or max(e[1] - e[0] for e in ext) / 60.0

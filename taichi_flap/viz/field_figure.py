@@ -1,6 +1,7 @@
 """The Fig. 6 picture of a flow field: arrows of the induced velocity (relative to the
-mainstream) at the lattice points of every slice, overlaid through the depth as the paper
-draws them, with the wing and body outlines at that instant, a scale arrow and axes in m.
+mainstream) at the lattice points, one panel a slice through the depth (the paper overlays
+them; apart, the deep ones stay readable), with the wing and body outlines at that instant,
+a key and axes in m.
 Matplotlib, offscreen; reads the arrays of taichi_flap.viz.field and a snapshot, knows nothing
 of Taichi."""
 from __future__ import annotations
@@ -12,12 +13,15 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.patches import PathPatch  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch, PathPatch  # noqa: E402
 from matplotlib.path import Path  # noqa: E402
 
 from .plots import save_png  # noqa: E402
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
+CAP = 4.0              # the longest arrow, lattice spacings
+MAX_PANELS = 8         # more slices than this: this many of them, evenly through the depth
 
 
 def wing_outline(wing: np.ndarray) -> np.ndarray:
@@ -65,67 +69,100 @@ def _round_speed(v: float) -> float:
     return 10.0 ** e
 
 
+def _mainstream(v_inf) -> str:
+    """The mainstream in words: its speed and direction in the snapshot's frame."""
+    v = np.asarray(v_inf, dtype=float)
+    speed = float(np.linalg.norm(v))
+    if speed == 0.0:
+        return "still air (no mainstream): the arrows are the air's velocity"
+    k = int(np.argmax(np.abs(v)))
+    along = f"{'-' if v[k] < 0 else '+'}{'xyz'[k]}" if abs(v[k]) > 0.999 * speed else \
+        "(" + ", ".join(f"{c:.3g}" for c in v) + ") m/s"
+    return f"mainstream {speed:.3g} m/s along {along}"
+
+
 def draw(field: dict, snap: dict, path, title: str | None = None) -> int:
     """Write the Fig. 6 figure of ``field`` (taichi_flap.viz.field.evaluate) at the snapshot
-    ``snap`` to ``path`` (PNG, atomically; its "arrows" text chunk holds the arrow count) and
-    return the number of arrows (slices x n1 x n2)."""
+    ``snap`` to ``path`` (PNG, atomically; its text chunks hold the counts of arrows,
+    panels and capped arrows) and return the number of arrows (slices x n1 x n2).
+
+    One panel a slice (at most MAX_PANELS, evenly through the depth; the numbers hold them
+    all), all on one arrow scale (a round speed near the 90th percentile of the
+    in-plane speed spans one lattice spacing); arrows longer than CAP spacings, the near
+    field of a vortex line, are drawn at that length in orange, so that none crosses its
+    neighbours; every arrow is clipped to its panel. The outlines at that instant: the wing
+    (the solved wing and its mirror image coincide in an xz view) and the body's ellipsoids.
+    The key names the mainstream (the arrows are relative to it: the induced velocity)."""
     a, b, c = (int(k) for k in field["axes"])
     names = "xyz"
-    P, V = field["points"], field["velocity"]
-    n_slices = P.shape[1]
-    speed = np.hypot(V[a], V[b]).reshape(-1)
+    d = field["depth"]
+    shown = np.unique(np.linspace(0, d.size - 1, min(d.size, MAX_PANELS)).round().astype(int))
+    P, V = field["points"][:, shown], field["velocity"][:, shown]
+    n_slices = shown.size
+    speed = np.hypot(V[a], V[b])
     spacing = (float(field["u"][1] - field["u"][0]) if field["u"].size > 1
                else float(field["v"][1] - field["v"][0]) if field["v"].size > 1 else 1.0)
-    v_ref = float(np.percentile(speed, 90)) if speed.size and np.any(speed > 0) else 1.0
-    v_ref = v_ref if v_ref > 0 else 1.0
-    length = 1.2 * spacing / v_ref            # m of arrow per m/s: v_ref spans 1.2 spacings
-    # the scale arrow: a round speed near the strongest arrows (the 99th percentile)
-    key = _round_speed(max(float(np.percentile(speed, 99)), v_ref) if speed.size else v_ref)
-    w_in = 9.0
-    h_in = max(3.0, min(9.0, w_in * np.ptp(field["v"]) / max(np.ptp(field["u"]), 1e-30) + 1.2))
-    fig, ax = plt.subplots(figsize=(w_in, h_in))
-    fig.subplots_adjust(left=0.09, right=0.88 if n_slices > 1 else 0.97, bottom=0.1, top=0.9)
-    cmap = matplotlib.colormaps["viridis"]
-    d = field["depth"]
-    for k in range(n_slices):
-        colour = cmap((d[k] - d[0]) / (d[-1] - d[0])) if n_slices > 1 else "k"
-        # add_artist, not add_patch: the limits are set below, and add_patch would walk
-        # every segment of the path to update them (seconds for 1e4 arrows)
-        ax.add_artist(PathPatch(arrows(P[a, k].reshape(-1), P[b, k].reshape(-1),
-                                      length * V[a, k].reshape(-1),
-                                      length * V[b, k].reshape(-1)),
-                                fill=False, edgecolor=colour, lw=0.6))
-    if n_slices > 1:
-        sm = matplotlib.cm.ScalarMappable(matplotlib.colors.Normalize(d[0], d[-1]), cmap)
-        cax = fig.add_axes([0.9, 0.1, 0.02, 0.8])
-        fig.colorbar(sm, cax=cax).set_label(f"{names[c]}, m (slice)")
-    # the scale arrow above the plot's top right corner, in axes-fraction placement
+    positive = speed[speed > 0]
+    key = _round_speed(float(np.percentile(positive, 90))) if positive.size else 1.0
+    length = spacing / key                 # m of arrow per m/s: the key spans one spacing
+    over = speed * length > CAP * spacing
+    shrink = np.where(over, CAP * spacing / np.maximum(speed * length, 1e-300), 1.0)
     x0, x1 = field["u"][0] - spacing, field["u"][-1] + spacing
-    y1 = field["v"][-1] + spacing
-    kx, ky = x1 - 0.18 * (x1 - x0), y1 + 0.5 * spacing
-    ax.add_artist(PathPatch(arrows(np.array([kx]), np.array([ky]), np.array([length * key]),
-                                   np.zeros(1)), fill=False, edgecolor="k", lw=0.8,
-                            clip_on=False))
-    ax.text(kx + length * key + 0.7 * spacing, ky, f"{key:g} m/s", fontsize=8, va="center",
-            clip_on=False)
+    y0, y1 = field["v"][0] - spacing, field["v"][-1] + spacing
+    cols = 1 if n_slices == 1 else 2
+    rows = -(-n_slices // cols)
+    w_in = 6.4 if cols == 1 else 10.0
+    # a panel's height at its width less the axis labels' share, and room for the key
+    panel_h = 0.85 * (w_in / cols) * (y1 - y0) / (x1 - x0)
+    fig, axes = plt.subplots(rows, cols, figsize=(w_in, min(20.0, rows * panel_h + 1.3)),
+                             squeeze=False, sharex=True, sharey=True, layout="constrained")
     wing = snap["wing"]
-    outlines = [wing_outline(wing)]
-    if snap["symmetric"]:
-        outlines.append(_MIRROR[:, None] * outlines[0])
-    for o in outlines:
-        ax.plot(o[a], o[b], "r-", lw=1.2)
-    for centre, R, s in zip(snap["body_centre"], snap["body_rotation"], snap["body_axes"]):
-        e = ellipsoid_silhouette(centre, R, s, (a, b))
-        ax.fill(e[0], e[1], color="0.35", alpha=0.8, lw=0.8)
-    ax.set_aspect("equal")
-    ax.set_xlim(field["u"][0] - spacing, field["u"][-1] + spacing)
-    ax.set_ylim(field["v"][0] - spacing, field["v"][-1] + spacing)
-    ax.set_xlabel(f"{names[a]}, m")
-    ax.set_ylabel(f"{names[b]}, m")
-    d = field["depth"]
-    fig.suptitle(title or (f"induced velocity relative to the mainstream, t = {field['t']:.4f} s,"
-                           f" {d.size} slices {names[c]} = {d[0]:.3g} .. {d[-1]:.3g} m (like "
-                           "Fig. 6)"), fontsize=9)
-    n = int(P[0].size)
-    save_png(fig, path, {"arrows": str(n)})
+    outline = wing_outline(wing)
+    bodies = [ellipsoid_silhouette(centre, R, s_, (a, b)) for centre, R, s_ in
+              zip(snap["body_centre"], snap["body_rotation"], snap["body_axes"])]
+    for k, ax in enumerate(axes.flat):
+        if k >= n_slices:
+            ax.set_axis_off()
+            continue
+        for sel, colour in ((~over[k], "k"), (over[k], "tab:orange")):
+            if not np.any(sel):
+                continue
+            f = (length * shrink[k])[sel]
+            # add_artist, not add_patch: the limits are set below, and add_patch would walk
+            # every segment of the path to update them (seconds for 1e4 arrows); add_artist
+            # clips the arrows to the panel
+            ax.add_artist(PathPatch(arrows(P[a, k][sel], P[b, k][sel], f * V[a, k][sel],
+                                           f * V[b, k][sel]),
+                                    fill=False, edgecolor=colour, lw=0.5))
+        for o in ([outline, _MIRROR[:, None] * outline] if snap["symmetric"] else [outline]):
+            ax.plot(o[a], o[b], "r-", lw=1.2)
+        for e in bodies:
+            ax.fill(e[0], e[1], color="0.35", alpha=0.8, lw=0.8)
+        ax.set_aspect("equal")
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
+        ax.set_title(f"{names[c]} = {d[shown[k]]:.3g} m", fontsize=9)
+        if k % cols == 0:
+            ax.set_ylabel(f"{names[b]}, m")
+        if k >= n_slices - cols:
+            ax.set_xlabel(f"{names[a]}, m")
+            ax.tick_params(labelbottom=True)
+    handles = [Line2D([], [], color="k", lw=0.8, label=f"induced velocity: one spacing "
+                      f"({spacing * 1e3:.3g} mm) is {key:g} m/s"),
+               Line2D([], [], color="tab:orange", lw=0.8,
+                      label=f"faster than {CAP * key:g} m/s, drawn at that length"),
+               Line2D([], [], color="r", lw=1.2, label="wing outline (projected)")]
+    if bodies:
+        handles.append(Patch(color="0.35", alpha=0.8, label="thorax and abdomen"))
+    fig.legend(handles=handles, loc="outside lower center", ncol=2, fontsize=8,
+               frameon=False)
+    where = (f"{names[c]} = {d[0]:.3g} m" if d.size == 1 else
+             f"{d.size} slices {names[c]} = {d[0]:.3g} .. {d[-1]:.3g} m"
+             + (f" ({n_slices} shown)" if n_slices < d.size else ""))
+    fig.suptitle(title or (f"{snap['name']}: t = {field['t']:.4f} s, {where}; "
+                           f"{_mainstream(snap['v_inf'])} (like Fig. 6)"),
+                 fontsize=10)
+    n = int(field["points"][0].size)
+    save_png(fig, path, {"arrows": str(n), "panels": str(n_slices),
+                         "capped": str(int(over.sum()))})
     return n
