@@ -1,15 +1,15 @@
 # The main scene: the butterfly's periodic free flight (section 3), rigid wings, flown for 8
 # periods after two warm-up periods on its own path (so that the wake at the release is the
 # flight's own), at the project's shipped resolution: T/1000 steps and a wake row every T/100
-# (docs/converge.md, "The shipped resolution").
+# (docs/converge.md, "The shipped resolution"), the wake rolled up 100 times a period (below).
 # Its joints and initial state are the orbit that one command finds from the untrimmed
 # flight, scenes/tumble.yaml: `python -m taichi_flap trim scenes/tumble.yaml` (239
-# evaluations, about 40 min on 2 cores; docs/periodic.md). After one period its state repeats
-# to dz = -0.021 mm, pitch 0.90 deg, zd = -0.0025 m/s and pitch rate 3.0 deg/s, at a mean
-# forward speed of 1.04 m/s. The orbit is unstable, as the paper finds: its body-block
-# Floquet multiplier is 1.340, a complex pair (`python -m taichi_flap floquet
-# scenes/free_flight.yaml`), so the small residual grows into an oscillation of the pitch
-# over the periods (docs/periodic.md, "Departure").
+# evaluations, about 40 min on 2 cores; docs/periodic.md). At the trim's 200 roll-ups a
+# period its state repeats after one period to dz = -0.021 mm, pitch 0.90 deg, zd = -0.0025
+# m/s and pitch rate 3.0 deg/s, at a mean forward speed of 1.04 m/s. The orbit is unstable,
+# as the paper finds: its body-block Floquet multiplier is 1.340, a complex pair (`python -m
+# taichi_flap floquet scenes/free_flight.yaml`, then), so the small residual grows into an
+# oscillation of the pitch over the periods (docs/periodic.md, "Departure").
 # What the run saves besides its time series (docs/scenes.md, "output"): the vortex system
 # every T/20 (snapshots/, with ParaView files: open snapshots.pvd), the flow field like
 # Fig. 6 at the start and in the middle of the first downstroke (4 slices through the depth
@@ -74,7 +74,12 @@ thorax:
         0.04187251682936191, 0.012797503225424212, 0.0036597735216025826, -0.0005252362870593171,
         -0.0006235709829163293, 0.00048440048595962113, -0.0002744439284015604, -0.00018373654144008842]
 time: {steps_per_period: 1000, periods: 8, warmup_periods: 2}
-wake: {shed_per_period: 100, periods: 2}
+# The roll-up (the wake's own velocity at its vertices) every tenth step, 100 times a period,
+# not the default 200: the pitch after the first period moves by 0.09 deg (31.54 deg at 100,
+# 31.45 at 200, 31.43 at 500; the height by under 0.3 mm) and the run takes 0.65 of the
+# time (`python -m taichi_flap converge` of this flight with wake.rollups_per_period=
+# 100,200,500, one period; docs/converge.md). The orbit was trimmed at 200.
+wake: {shed_per_period: 100, periods: 2, rollups_per_period: 100}
 output:
   snapshots: {every: 0.0048}
   field:

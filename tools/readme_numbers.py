@@ -15,7 +15,7 @@ prints the README's block of numbers: each run's wall time and flight loop's tim
 pitch at the period ends, the largest pitch deviation from the first period repeated in each
 period (the departure rule's measure, taichi_flap/butterfly/departure.py) and the departure.
 --write replaces the block between the README's "readme_numbers" markers with it.
-Takes about 5 minutes on the project's 2-core machine.
+Takes about 4 minutes on the project's 2-core machine.
 """
 from __future__ import annotations
 
