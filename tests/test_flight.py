@@ -284,3 +284,51 @@ def test_far_sums_keep_their_default_rate_when_the_roll_up_is_refined():
                                                    "wake": {"rollups_per_period": rollups,
                                                             "shed_per_period": 20}})
         assert sc.vortex.rollup_every == 1000 // rollups and sc.vortex.far_every == 5
+
+
+def test_a_tethered_runs_prescribed_motion_is_computed_once_a_phase(monkeypatch):
+    """Tethered with rigid wings, every coordinate is prescribed and periodic: the body's
+    kinematics, M, h and the wing's geometry are computed once a phase (at p dt) and reused.
+    What is reused agrees with computing it at each step's own t to rounding (1e-12); the
+    loads then agree to what two periods of free wake make of that rounding: 2e-10 of their
+    range at the release, growing to 6e-8 within the recorded period (measured), bounded
+    here by 1e-9 and 1e-6."""
+    from taichi_flap.butterfly import multibody as mb
+
+    sc = scene.load(SCENES / "tethered.yaml", {"time": {"steps_per_period": 100, "periods": 1,
+                                                        "warmup_periods": 2}})
+    made = []
+    real_init = coupled.Coupled.__init__
+
+    def keep(self, *a, **k):
+        real_init(self, *a, **k)
+        made.append(self)
+
+    monkeypatch.setattr(coupled.Coupled, "__init__", keep)
+    cached = flight.run(sc)
+    cp = made[0]
+    assert len(cp.phases) == sc.steps_per_period
+    q0, qd0 = np.zeros(mb.NQ), np.zeros(mb.NQ)
+    q0[:3] = sc.thorax
+    for n in (-137, -1, 0, 42, 99):                   # steps of the warm-up and the record
+        t = n * sc.dt
+        q, qd, qdd, _ = cp.prescribed(t, q0, qd0)
+        P = mb.poses(sc.model, q)
+        M, h, _ = mb.dynamics_parts(sc.model, q, qd, P)
+        X, Xd = cp._wing(t, P, qd)
+        got = cp._phase(t, q0, qd0)
+        for want, have in ((q, got[0]), (qd, got[1]), (qdd, got[2]), (M, got[5]),
+                           (h, got[6]), (X, got[8][0]), (Xd, got[8][1])):
+            assert np.allclose(have, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+
+    def every_step(self, *a, **k):
+        real_init(self, *a, **k)
+        self.phases = None
+
+    monkeypatch.setattr(coupled.Coupled, "__init__", every_step)
+    plain = flight.run(sc)
+    idx = {c: i for i, c in enumerate(cached.columns)}
+    for k in ("L", "D", "M", "E"):
+        a, b = cached.table[:, idx[k]], plain.table[:, idx[k]]
+        assert np.max(np.abs(a - b)) <= 1e-6 * np.ptp(b), k
+        assert abs(a[0] - b[0]) <= 1e-9 * np.ptp(b), k

@@ -52,3 +52,57 @@ def test_a_process_that_started_taichi_exits_cleanly():
     status = [subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                              timeout=120).returncode for _ in range(10)]
     assert status == [0] * 10
+
+
+def test_a_kernels_compile_error_still_names_its_file_and_line(tmp_path):
+    """runtime._lighter_frontend keeps the file, line and function in Taichi's debug
+    information (not the caret excerpt), which is what a compile error is found by."""
+    import importlib.util
+
+    import numpy as np
+    import pytest
+
+    runtime.ensure()
+    source = tmp_path / "broken_kernel.py"
+    source.write_text("import taichi as ti\n"
+                      "\n"
+                      "@ti.func\n"
+                      "def helper(x):\n"
+                      "    return x + undefined_name\n"          # line 5: the error
+                      "\n"
+                      "@ti.kernel\n"
+                      "def broken(a: ti.types.ndarray(dtype=ti.f64, ndim=1)):\n"
+                      "    for i in range(a.shape[0]):\n"
+                      "        a[i] = helper(a[i])\n")
+    spec = importlib.util.spec_from_file_location("broken_kernel", source)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    with pytest.raises(Exception) as exc:
+        module.broken(np.zeros(3))
+    text = str(exc.value)
+    assert "undefined_name" in text and "broken_kernel.py" in text, text
+    assert "line 5" in text, text
+
+
+def test_a_ti_func_called_from_many_sites_compiles_as_before():
+    """The source lines of a ti.func are read once and reused at every call site: a kernel
+    calling one function at three sites, with different arguments, gives the same numbers
+    as the formula."""
+    import numpy as np
+    import taichi as ti
+
+    runtime.ensure()
+
+    @ti.func
+    def square_plus(x, c):
+        return x * x + c
+
+    @ti.kernel
+    def three(a: ti.types.ndarray(dtype=ti.f64, ndim=1)):
+        for i in range(a.shape[0]):
+            a[i] = square_plus(a[i], 1.0) + square_plus(2.0, a[i]) - square_plus(a[i], -3.0)
+
+    x = np.array([0.5, -1.25, 3.0])
+    a = x.copy()
+    three(a)
+    assert np.array_equal(a, (x * x + 1.0) + (4.0 + x) - (x * x - 3.0))

@@ -62,6 +62,10 @@ class Coupled:
             sc.camber, wing.mesh(sc.planform, sc.nc, sc.ns, sc.spacing)[0], frac, sign=-1.0,
             planform=sc.planform)
         self.joints = trajectory.Stacked(sc.joints[name] for name in JOINTS)
+        # tethered with rigid wings: every coordinate is prescribed and periodic, so the
+        # body's kinematics, dynamics and the wing's geometry at a step depend on its phase
+        # alone; each phase's is computed once, at its canonical time p dt (issue 29)
+        self.phases = {} if sc.mode == "tethered" and sc.torsion is None else None
         self.steps = 0                 # committed steps
         self.pending = None            # loads of the last kept evaluation
         self.last = {}
@@ -79,11 +83,9 @@ class Coupled:
             qd[mb.TH] += e_d
         return q, qd, qdd, desired
 
-    def _air(self, t, P, qd):
-        """tau_air (7,): both wings' generalised aerodynamic force, the lattice's loads and the
-        left wing's panel vertices X (3, nc+1, ns+1) in I, m."""
-        if self.vl is None:
-            return np.zeros(mb.NQ), None, None
+    def _wing(self, t, P, qd):
+        """The left wing's panel vertices X and their velocities Xd (3, nc+1, ns+1) in I, m
+        and m/s, at the poses P and rates qd (NumericalError where it crosses y = 0)."""
         v_o = mb.point_jacobian(P, "W", P.p_W).dot(qd)
         wx, wy, wz = mb.angular_jacobian(P, "W").dot(qd).tolist()
         d = P.R_W.dot(self.X_W.reshape(3, -1))                         # from the joint
@@ -94,6 +96,15 @@ class Coupled:
         if y_min < 0.0:
             raise NumericalError(self.steps, t, "the wing crosses the symmetry plane y = 0 "
                                  f"(y = {y_min:.3g} m): reduce lead-lag or feathering")
+        return X, Xd
+
+    def _air(self, t, P, qd, wing_state=None):
+        """tau_air (7,): both wings' generalised aerodynamic force, the lattice's loads and the
+        left wing's panel vertices X (3, nc+1, ns+1) in I, m. wing_state: (X, Xd) when
+        already known (self._wing)."""
+        if self.vl is None:
+            return np.zeros(mb.NQ), None, None
+        X, Xd = wing_state if wing_state is not None else self._wing(t, P, qd)
         loads = self.vl.evaluate(X, Xd, None if self.shape is None else self.shape.sample(t))
         # both wings: the right one adds the same generalised force in planar coordinates
         return 2.0 * mb.wrench_to_generalised(P, "W", loads.force_panel.sum(axis=1),
@@ -137,10 +148,14 @@ class Coupled:
     def accel(self, t, q, qd, free, keep: bool):
         """The state's acceleration (7,) at (t, q, qd) (e_dd in the theta slot of a torsion
         wing); keep=True stores the loads for the next commit and the record."""
-        q, qd, qdd_p, desired = self.prescribed(t, q, qd)
-        P = mb.poses(self.sc.model, q)
-        tau_air, loads, X = self._air(t, P, qd)
-        M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
+        if self.phases is not None and not free.any():
+            q, qd, qdd_p, desired, P, M, h_nograv, h_grav, wing_state = self._phase(t, q, qd)
+            tau_air, loads, X = self._air(t, P, qd, wing_state)
+        else:
+            q, qd, qdd_p, desired = self.prescribed(t, q, qd)
+            P = mb.poses(self.sc.model, q)
+            tau_air, loads, X = self._air(t, P, qd)
+            M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
         tau_free = np.zeros(mb.NQ)
         parts = None
         tors = self.sc.torsion
@@ -160,6 +175,25 @@ class Coupled:
             qdd = qdd.copy()
             qdd[mb.TH] -= qdd_p[mb.TH]          # the twist's: e_dd = theta_dd - theta_d_dd
         return qdd
+
+    def _phase(self, t, q, qd):
+        """Everything of a fully prescribed step but the air, by its phase: the prescribed
+        state, its poses, M and h's parts and the wing's geometry, computed at the phase's
+        canonical time p dt (p = round(t / dt) mod steps a period) the first time and reused
+        after. A function of the phase alone, so a resumed run reuses what the uninterrupted
+        one did, bit for bit; against computing at t itself the trajectories differ by the
+        rounding of t (the loads by about 1e-12 relative, tests/test_flight.py)."""
+        n = self.sc.steps_per_period
+        p = int(round(t / self.sc.dt)) % n
+        got = self.phases.get(p)
+        if got is None:
+            t_p = p * self.sc.dt
+            q, qd, qdd_p, desired = self.prescribed(t_p, q, qd)
+            P = mb.poses(self.sc.model, q)
+            M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
+            wing_state = self._wing(t_p, P, qd) if self.vl is not None else None
+            got = self.phases[p] = (q, qd, qdd_p, desired, P, M, h_nograv, h_grav, wing_state)
+        return got
 
     def commit(self):
         """Commit the kept evaluation (a snapshot of it first when the recorder wants one)."""

@@ -95,6 +95,49 @@ def cpu_threads(quiet: bool = False) -> int:
     return n
 
 
+FULL_DEBUG_ENV = "TAICHI_FLAP_FULL_DEBUG_INFO"
+
+
+def _lighter_frontend() -> bool:
+    """Make Taichi 1.7's Python frontend cheaper where its work is pure overhead; whether it
+    did (only on Taichi 1.7, whose code this was read from: elsewhere nothing changes).
+
+    A fresh process runs Taichi's frontend (the kernel's Python AST to its IR) for every
+    kernel it instantiates, even when the offline cache then supplies the compiled code:
+    about 2 s before a butterfly's first step (issue 29). Two of its parts cost without
+    computing anything: (1) every AST node's debug information, a source excerpt with a
+    caret under the node, wrapped by textwrap (36 % of the frontend's time, measured under
+    the profiler: 24 178 excerpts for the wing model's first run); it now holds the file,
+    line and function, which is what a compile error needs to be found; (2) every ti.func's
+    source lines, read and tokenised again at each of its call sites (288 times for the
+    butterfly's kernels); they are read once a function. The IR, and so the compiled code
+    and the results, are the same (tests/test_runtime.py). $TAICHI_FLAP_FULL_DEBUG_INFO=1
+    keeps Taichi's own frontend, carets and all (for work on the kernels, and for
+    tools/bench_startup.py's baseline)."""
+    if tuple(ti.__version__[:2]) != (1, 7) or os.environ.get(FULL_DEBUG_ENV) == "1":
+        return False
+    from taichi.lang import kernel_impl
+    from taichi.lang.ast import ast_transformer_utils as utils
+
+    def pos_info(self, node):
+        return (f'File "{self.file}", line {node.lineno + self.lineno_offset}, in '
+                f"{self.func.func.__name__}\n")
+
+    lines = {}
+    read = kernel_impl.getsourcelines
+
+    def source_lines(func):
+        key = getattr(func, "__code__", func)
+        if key not in lines:
+            lines[key] = read(func)
+        src, start = lines[key]
+        return list(src), start
+
+    utils.ASTTransformerContext.get_pos_info = pos_info
+    kernel_impl.getsourcelines = source_lines
+    return True
+
+
 def _init(**kw):
     """ti.init without its "Starting on arch" line on stdout (a run's stdout is its report),
     and the BLAS behind NumPy held to one thread: the solver's dense systems are small (tens
@@ -106,6 +149,7 @@ def _init(**kw):
     from threadpoolctl import threadpool_limits
 
     threadpool_limits(limits=1, user_api="blas")
+    _lighter_frontend()
     with contextlib.redirect_stdout(io.StringIO()):
         ti.init(**kw)
 
