@@ -14,9 +14,10 @@ one is not. Bitwise equality holds only at the same thread count and backend: se
 TAICHI_FLAP_THREADS (e.g. 1) for both recordings. A refactoring that claims to change
 nothing runs this (issue 26: all 19 scenes equal, at 1 and at 2 threads).
 
-To record an older version, run this script from the newer checkout with PYTHONPATH naming
-the older one (``git worktree add /tmp/old REV``); the scenes are read from --scenes, by
-default this checkout's.
+To record an older version, check it out beside this one (``git worktree add /tmp/old REV``)
+and name it with ``record --code /tmp/old``; the scenes are read from --scenes, by default
+this checkout's. (PYTHONPATH does not do it: the editable install's import finder runs
+before the path and imports this checkout's code, as issue 29 found.)
 """
 from __future__ import annotations
 
@@ -32,8 +33,34 @@ ROOT = Path(__file__).resolve().parents[1]
 SHORT = {"time": {"periods": 1, "warmup_periods": 1}}
 
 
-def record(out: Path, scenes: Path) -> int:
+def _use_checkout(root: Path) -> None:
+    """Import taichi_flap from the checkout at root, its kernels from root/kernels: the
+    editable install's finder, which would import this checkout's, is taken off
+    sys.meta_path first."""
+    import importlib.util
+
+    sys.meta_path[:] = [f for f in sys.meta_path
+                        if "__editable__" not in getattr(f, "__module__", "")]
+    sys.path.insert(0, str(root))
     import taichi_flap
+
+    init = root / "kernels" / "__init__.py"
+    spec = importlib.util.spec_from_file_location(
+        "taichi_flap.kernels", init, submodule_search_locations=[str(init.parent)])
+    kernels = importlib.util.module_from_spec(spec)
+    sys.modules["taichi_flap.kernels"] = kernels
+    spec.loader.exec_module(kernels)
+    taichi_flap.kernels = kernels
+
+
+def record(out: Path, scenes: Path, code: Path | None = None) -> int:
+    if code is not None:
+        _use_checkout(code.resolve())
+    import taichi_flap
+    from taichi_flap.engine import lattice
+
+    print(f"taichi_flap from {Path(taichi_flap.__file__).parent}, its engine from "
+          f"{Path(lattice.__file__).parent}", flush=True)
 
     tables = {}
     for path in sorted(scenes.glob("*.yaml")) + sorted((scenes / "validation").glob("*.yaml")):
@@ -79,12 +106,14 @@ def main(argv=None) -> int:
     r.add_argument("out", type=Path)
     r.add_argument("--scenes", type=Path, default=ROOT / "scenes",
                    help="the scenes folder (default: this checkout's)")
+    r.add_argument("--code", type=Path, metavar="CHECKOUT",
+                   help="record with another checkout's code (default: the installed one)")
     c = sub.add_parser("compare", help="compare two recordings bit for bit")
     c.add_argument("a", type=Path)
     c.add_argument("b", type=Path)
     args = ap.parse_args(argv)
     if args.cmd == "record":
-        return record(args.out, args.scenes)
+        return record(args.out, args.scenes, args.code)
     return compare(args.a, args.b)
 
 

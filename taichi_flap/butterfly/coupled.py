@@ -182,7 +182,8 @@ class Coupled:
         canonical time p dt (p = round(t / dt) mod steps a period) the first time and reused
         after. A function of the phase alone, so a resumed run reuses what the uninterrupted
         one did, bit for bit; against computing at t itself the trajectories differ by the
-        rounding of t (the loads by about 1e-12 relative, tests/test_flight.py)."""
+        rounding of t, and the loads by what the free wake makes of it (2e-10 of their
+        range after two warm-up periods, 6e-8 within the next: tests/test_flight.py)."""
         n = self.sc.steps_per_period
         p = int(round(t / self.sc.dt)) % n
         got = self.phases.get(p)

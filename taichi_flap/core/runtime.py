@@ -111,7 +111,9 @@ def _lighter_frontend() -> bool:
     line and function, which is what a compile error needs to be found; (2) every ti.func's
     source lines, read and tokenised again at each of its call sites (288 times for the
     butterfly's kernels); they are read once a function. The IR, and so the compiled code
-    and the results, are the same (tests/test_runtime.py). $TAICHI_FLAP_FULL_DEBUG_INFO=1
+    and the results, are the same (tools/same_loads.py against the version before: bitwise;
+    docs/performance.md), and a compile error still names its file and line
+    (tests/test_runtime.py). $TAICHI_FLAP_FULL_DEBUG_INFO=1
     keeps Taichi's own frontend, carets and all (for work on the kernels, and for
     tools/bench_startup.py's baseline)."""
     if tuple(ti.__version__[:2]) != (1, 7) or os.environ.get(FULL_DEBUG_ENV) == "1":
