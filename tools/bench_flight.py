@@ -58,7 +58,7 @@ from taichi_flap.butterfly import flight  # noqa: E402
 def load(name: str, spp: int, warmup: int = 2):
     return scene.load(ROOT / "scenes" / f"{name}.yaml",
                       {"time": {"steps_per_period": spp, "periods": 1, "warmup_periods": warmup},
-                       "wake": {"shed_per_period": 20, "rollups_per_period": 200}})
+                       "wake": {"shed_per_period": 20, "rollups_per_period": min(200, spp)}})
 
 
 def recorded_period_seconds(sc, at_start=None) -> float:
