@@ -7,7 +7,8 @@
 # paper's Fig. 15 experiment: compare the two runs with
 #   python -m taichi_flap compare runs/free_flight runs/free_flight_torsion -o fig15.png
 # Its free_flight.png adds the twist theta - theta_d to the rigid run's panels. Strongly
-# coupled (docs/butterfly.md), so it costs about three times the rigid run.
+# coupled (docs/butterfly.md): its flight loop takes 1.7-1.9 times the rigid run's
+# (tools/readme_numbers.py).
 name: free_flight_torsion
 model: butterfly
 preset: parantica_sita
@@ -66,10 +67,7 @@ thorax:
         0.04187251682936191, 0.012797503225424212, 0.0036597735216025826, -0.0005252362870593171,
         -0.0006235709829163293, 0.00048440048595962113, -0.0002744439284015604, -0.00018373654144008842]
 time: {steps_per_period: 1000, periods: 8, warmup_periods: 2}
-# The roll-up (the wake's own velocity at its vertices) every tenth step, 100 times a period,
-# not the default 200: the pitch after the first period moves by 0.09 deg (31.54 deg at 100,
-# 31.45 at 200, 31.43 at 500; the height by under 0.3 mm) and the run takes 0.65 of the
-# time (`python -m taichi_flap converge` of this flight with wake.rollups_per_period=
-# 100,200,500, one period; docs/converge.md). The orbit was trimmed at 200.
+# The roll-up every tenth step, as scenes/free_flight.yaml (which says what it was measured
+# against).
 wake: {shed_per_period: 100, periods: 2, rollups_per_period: 100}
 torsion: {stiffness: 6.0e-4, damping_ratio: 0.7, feedforward: rigid}

@@ -16,8 +16,8 @@ Y_TIP = 0.049                              # m
 
 
 def flight(periods: int, extra_pitch=None, extra_z=None):
-    """t, z, pitch of a periodic flight (pitch 30 +- 10 deg, z +- 5 mm, a forward drift in
-    x that the rule ignores) plus extra_pitch(t) rad and extra_z(t) m."""
+    """t, z, pitch of a periodic flight (pitch 30 +- 10 deg, z +- 5 mm; its x, which the
+    rule ignores, is not needed) plus extra_pitch(t) rad and extra_z(t) m."""
     t = np.arange(periods * N + 1) * (T / N)
     w = 2.0 * math.pi / T
     pitch = np.radians(30.0 + 10.0 * np.sin(w * t) + 3.0 * np.cos(2 * w * t))

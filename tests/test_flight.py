@@ -317,6 +317,7 @@ def test_a_tethered_runs_prescribed_motion_is_computed_once_a_phase(monkeypatch)
         M, h, _ = mb.dynamics_parts(sc.model, q, qd, P)
         X, Xd = cp._wing(t, P, qd)
         got = cp._phase(t, q0, qd0)
+        assert got is cp._phase(t + 3 * sc.period, q0, qd0)        # computed once a phase
         for want, have in ((q, got[0]), (qd, got[1]), (qdd, got[2]), (M, got[5]),
                            (h, got[6]), (X, got[8][0]), (Xd, got[8][1])):
             assert np.allclose(have, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))

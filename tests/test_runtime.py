@@ -58,9 +58,11 @@ def test_a_kernels_compile_error_still_names_its_file_and_line(tmp_path):
     """runtime._lighter_frontend keeps the file, line and function in Taichi's debug
     information (not the caret excerpt), which is what a compile error is found by."""
     import importlib.util
+    import os
 
     import numpy as np
     import pytest
+    import taichi as ti
 
     runtime.ensure()
     source = tmp_path / "broken_kernel.py"
@@ -82,6 +84,8 @@ def test_a_kernels_compile_error_still_names_its_file_and_line(tmp_path):
     text = str(exc.value)
     assert "undefined_name" in text and "broken_kernel.py" in text, text
     assert "line 5" in text, text
+    if tuple(ti.__version__[:2]) == (1, 7) and not os.environ.get(runtime.FULL_DEBUG_ENV):
+        assert "^" not in text, text           # the lighter frontend's: no caret excerpt
 
 
 def test_a_ti_func_called_from_many_sites_compiles_as_before():

@@ -21,12 +21,13 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+FULL_DEBUG_ENV = "TAICHI_FLAP_FULL_DEBUG_INFO"     # core/runtime.FULL_DEBUG_ENV (this parent
+                                                   # process does not import Taichi)
 SCENES = ("scenes/validation/steady_ar4.yaml", "scenes/tethered.yaml", "scenes/free_flight.yaml")
 CHILD = """
 import json, sys, time
 sys.path.insert(0, {root!r})
 from taichi_flap.core import runtime
-t0 = time.perf_counter()
 runtime.ensure("cpu", quiet=True)
 t_init = time.perf_counter()
 from taichi_flap import api, scene
@@ -47,15 +48,15 @@ try:
     api.run(sc, progress=progress)
 except Stop:
     pass
-print(json.dumps({{"init_s": t_init - t0, "first_step_s": first[0] - t_init}}))
+print(json.dumps({{"first_step_s": first[0] - t_init}}))
 """
 
 
 def once(path: str, full: bool) -> float:
     env = dict(os.environ)
-    env.pop("TAICHI_FLAP_FULL_DEBUG_INFO", None)
+    env.pop(FULL_DEBUG_ENV, None)
     if full:
-        env["TAICHI_FLAP_FULL_DEBUG_INFO"] = "1"
+        env[FULL_DEBUG_ENV] = "1"
     out = subprocess.run([sys.executable, "-c", CHILD.format(root=str(ROOT), path=path)],
                          cwd=ROOT, env=env, capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])["first_step_s"]

@@ -10,8 +10,8 @@ once, on the orbit's path, to the release (studies/stability.release_of); from t
 unperturbed flight and flights released with the pitch moved by +-A (A in --amplitudes, deg:
 from about the orbit's own residual, 0.009 deg, up to a degree) resume and fly --periods
 periods. A flight departs when its pitch differs from the unperturbed flight's by more than
-30 deg, or its height by more than one wing length (y_tip, 0.049 m): the rule of tools/fig15.py
-(docs/periodic.md), here against the same wing's unperturbed flight, so that what is measured
+30 deg, or its height by more than one wing length (y_tip, 0.049 m): the rule of
+taichi_flap/butterfly/departure.py (docs/periodic.md), here against the same wing's unperturbed flight, so that what is measured
 is the perturbation's growth and not the two integrators' difference (the torsion wing's
 strong coupling against the rigid wing's modified Euler). Also given: the periods until the
 pitch difference first exceeds 3 and 10 deg.
@@ -89,7 +89,7 @@ def main(argv=None) -> int:
     ex = runner.executor_for(args.workers)
     threads = getattr(ex, "threads", None)
     rows, doc = [], {"amplitudes_deg": args.amplitudes, "periods": args.periods,
-                     "departure": {"pitch_deg": 30.0}, "wings": {}}
+                     "departure": {"pitch_deg": math.degrees(PITCH_LIMIT)}, "wings": {}}
     for wing in args.wings.split(","):
         t0 = time.perf_counter()
         sc, template, s0 = stability.release_of(scene.load(SCENES[wing]), ex)

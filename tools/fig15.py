@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -76,7 +77,8 @@ def main(argv=None) -> int:
     ex.close()
     ref = departure.orbit(*_arrays(*runs["rigid"][:2]), T)
     doc = {"periods_flown": args.periods, "period_s": T,
-           "departure": {"pitch_deg": 30.0, "height_m": y_tip}, "paper": PAPER}
+           "departure": {"pitch_deg": math.degrees(departure.PITCH_LIMIT), "height_m": y_tip},
+           "paper": PAPER}
     print(f"{'model':<9} {'periods on the orbit':>21} {'departs by':>11} {'wall s':>8}  paper")
     for k in ("rigid", "torsion"):
         cols, table, err, wall = runs[k]

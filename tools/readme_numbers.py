@@ -82,8 +82,9 @@ def block(results: dict) -> str:
                     f"{s['mean_L'] * 1e3:.2f} / {s['mean_D'] * 1e3:.2f} mN")
         lines.append(f"| {name} | {cmd} | {what} |")
     lines.append("")
-    lines.append("The largest pitch deviation from the first period repeated, in each period "
-                 "(deg):")
+    lines.append("The largest pitch deviation from the first period repeated, in each period, "
+                 "its end included (the first is the orbit's own residual after one period), "
+                 "deg:")
     lines.append("")
     for name, label in RUNS[:2]:
         per = results[name]["summary"]["departure"]["max_dpitch_deg_per_period"]

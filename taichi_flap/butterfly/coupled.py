@@ -148,14 +148,9 @@ class Coupled:
     def accel(self, t, q, qd, free, keep: bool):
         """The state's acceleration (7,) at (t, q, qd) (e_dd in the theta slot of a torsion
         wing); keep=True stores the loads for the next commit and the record."""
-        if self.phases is not None and not free.any():
-            q, qd, qdd_p, desired, P, M, h_nograv, h_grav, wing_state = self._phase(t, q, qd)
-            tau_air, loads, X = self._air(t, P, qd, wing_state)
-        else:
-            q, qd, qdd_p, desired = self.prescribed(t, q, qd)
-            P = mb.poses(self.sc.model, q)
-            tau_air, loads, X = self._air(t, P, qd)
-            M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
+        body = self._phase(t, q, qd) if self.phases is not None else self._body(t, q, qd)
+        q, qd, qdd_p, desired, P, M, h_nograv, h_grav, wing_state = body
+        tau_air, loads, X = self._air(t, P, qd, wing_state)
         tau_free = np.zeros(mb.NQ)
         parts = None
         tors = self.sc.torsion
@@ -176,25 +171,26 @@ class Coupled:
             qdd[mb.TH] -= qdd_p[mb.TH]          # the twist's: e_dd = theta_dd - theta_d_dd
         return qdd
 
+    def _body(self, t, q, qd):
+        """Everything of a step but the air: the prescribed state (q, qd, qdd_p, desired),
+        its poses, M and h's parts and the wing's geometry (X, Xd; None in vacuum)."""
+        q, qd, qdd_p, desired = self.prescribed(t, q, qd)
+        P = mb.poses(self.sc.model, q)
+        M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
+        wing_state = self._wing(t, P, qd) if self.vl is not None else None
+        return q, qd, qdd_p, desired, P, M, h_nograv, h_grav, wing_state
+
     def _phase(self, t, q, qd):
-        """Everything of a fully prescribed step but the air, by its phase: the prescribed
-        state, its poses, M and h's parts and the wing's geometry, computed at the phase's
-        canonical time p dt (p = round(t / dt) mod steps a period) the first time and reused
-        after. A function of the phase alone, so a resumed run reuses what the uninterrupted
+        """_body of a fully prescribed step by its phase: computed at the phase's canonical
+        time p dt (p = round(t / dt) mod steps a period) the first time and reused after. A function of the phase alone, so a resumed run reuses what the uninterrupted
         one did, bit for bit; against computing at t itself the trajectories differ by the
         rounding of t, and the loads by what the free wake makes of it (2e-10 of their
         range after two warm-up periods, 6e-8 within the next: tests/test_flight.py)."""
         n = self.sc.steps_per_period
         p = int(round(t / self.sc.dt)) % n
-        got = self.phases.get(p)
-        if got is None:
-            t_p = p * self.sc.dt
-            q, qd, qdd_p, desired = self.prescribed(t_p, q, qd)
-            P = mb.poses(self.sc.model, q)
-            M, h_nograv, h_grav = mb.dynamics_parts(self.sc.model, q, qd, P)
-            wing_state = self._wing(t_p, P, qd) if self.vl is not None else None
-            got = self.phases[p] = (q, qd, qdd_p, desired, P, M, h_nograv, h_grav, wing_state)
-        return got
+        if p not in self.phases:
+            self.phases[p] = self._body(p * self.sc.dt, q, qd)
+        return self.phases[p]
 
     def commit(self):
         """Commit the kept evaluation (a snapshot of it first when the recorder wants one)."""

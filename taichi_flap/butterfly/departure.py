@@ -3,9 +3,9 @@
 
 The orbit is the flight's first recorded period repeated: a periodic flight's state repeats
 every period except for its forward position x (sec. 3.2), so its height and pitch do.
-(Before issue 28, tools/fig15.py carried the first period's drift on as well; on the
-trimmed orbits that is 0.02 mm and 0.009 deg a period, and it would count a steady
-pitch-over as an orbit.) A flight departs at the first recorded time its thorax pitch
+(Before issue 28, tools/fig15.py carried the first period's drift on as well: 0.08 mm and
+9e-5 deg a period on scenes/periodic_flight.yaml's orbit, 0.02 mm and 0.9 deg on the main
+scene's; carried on, a steady pitch-over would count as an orbit.) A flight departs at the first recorded time its thorax pitch
 differs from the orbit's by more than PITCH_LIMIT, or its height by more than one wing
 length y_tip (the wing tip's distance from the body axis, the panel method's own length
 scale). Within the first period the flight is its own orbit, so a departure is found at
@@ -49,23 +49,23 @@ def orbit(t: np.ndarray, z: np.ndarray, pitch: np.ndarray, T: float):
 def departure(t: np.ndarray, z: np.ndarray, pitch: np.ndarray, T: float, limit_z: float,
               ref=None) -> dict:
     """The departure of a flight (t, z, pitch) from ``ref`` (an ``orbit``; None: the
-    flight's own). Returns departed, the periods flown on the orbit (t_departure / T, or
-    the whole record's when it never departs), by ("pitch" or "height") and t_departure_s
-    when it departs, the largest deviations up to the departure (max_dz_m,
-    max_dpitch_deg) and the largest pitch deviation in each period, deg."""
+    flight's own), a record of at least one row. Returns departed, the periods flown on the
+    orbit (t_departure / T, or the whole record's when it never departs), by ("pitch" or
+    "height") and t_departure_s when it departs, the largest deviations up to the departure
+    (max_dz_m, max_dpitch_deg) and the largest pitch deviation in each period, deg, its end
+    included (so the first is the flight's own residual after one period)."""
     t, z, pitch = (np.asarray(a, dtype=float) for a in (t, z, pitch))
     ref = orbit(t, z, pitch, T) if ref is None else ref
     z_o, p_o = ref(t)
     dz, dp = np.abs(z - z_o), np.abs(pitch - p_o)
     off = np.nonzero((dz > limit_z) | (dp > PITCH_LIMIT))[0]
-    n = int(np.ceil(t[-1] / T - 1e-9)) if t.size else 0
+    n = int(np.ceil(t[-1] / T - 1e-9))
     per = [math.degrees(float(dp[(t >= k * T) & (t < (k + 1) * T + 1e-12)].max()))
            for k in range(n)]
     rule = {"pitch_deg": math.degrees(PITCH_LIMIT), "height_m": limit_z}
     if off.size == 0:
-        return {"departed": False, "periods_on_orbit": float(t[-1] / T) if t.size else 0.0,
-                "max_dz_m": float(dz.max(initial=0.0)),
-                "max_dpitch_deg": math.degrees(dp.max(initial=0.0)),
+        return {"departed": False, "periods_on_orbit": float(t[-1] / T),
+                "max_dz_m": float(dz.max()), "max_dpitch_deg": math.degrees(dp.max()),
                 "max_dpitch_deg_per_period": per, "rule": rule}
     k = int(off[0])
     return {"departed": True, "t_departure_s": float(t[k]), "periods_on_orbit": float(t[k] / T),

@@ -70,7 +70,7 @@ def dimensionless(sc: ButterflyScene) -> dict:
     lo, hi = sc.joints["beta"].extremes()
     c_beta = 0.5 * (hi - lo)
     f = 1.0 / sc.period
-    y = sc.planform.semispan + abs(sc.model.joint_W[1])      # y_tip: from the body axis
+    y = departure.height_limit(sc)                         # y_tip: from the body axis
     mean_tip = 4.0 * c_beta * f * y
     return {"C_beta_deg": math.degrees(c_beta), "mean_tip_speed": mean_tip,
             "max_tip_speed": 2.0 * math.pi * c_beta * f * y, "Re": mean_tip * y / sc.viscosity,

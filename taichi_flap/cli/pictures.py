@@ -81,8 +81,9 @@ def add_field(sub) -> None:
         f.add_argument(f"--{axis}", metavar="LO:HI", type=span,
                        help=f"the range of {axis}, m: the depth of the slices when {axis} is "
                             "the plane's normal, else the plane's extent")
-    f.add_argument("--slices", type=positive_int, help="planes through the depth (default 7)")
-    f.add_argument("--slice", type=finite_float, metavar="D",
+    depth = f.add_mutually_exclusive_group()
+    depth.add_argument("--slices", type=positive_int, help="planes through the depth (default 7)")
+    depth.add_argument("--slice", type=finite_float, metavar="D",
                    help="one plane only, at depth D m along the normal (instead of --slices "
                         "and the depth's range): one panel")
     f.add_argument("--spacing", type=positive_float, metavar="M",

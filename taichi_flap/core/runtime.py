@@ -96,11 +96,12 @@ def cpu_threads(quiet: bool = False) -> int:
 
 
 FULL_DEBUG_ENV = "TAICHI_FLAP_FULL_DEBUG_INFO"
+_LIGHTER: list = []              # [True] once the frontend is made lighter (once a process)
 
 
-def _lighter_frontend() -> bool:
-    """Make Taichi 1.7's Python frontend cheaper where its work is pure overhead; whether it
-    did (only on Taichi 1.7, whose code this was read from: elsewhere nothing changes).
+def _lighter_frontend() -> None:
+    """Make Taichi 1.7's Python frontend cheaper where its work is pure overhead, once (only
+    on Taichi 1.7, whose code this was read from: elsewhere nothing changes).
 
     A fresh process runs Taichi's frontend (the kernel's Python AST to its IR) for every
     kernel it instantiates, even when the offline cache then supplies the compiled code:
@@ -116,8 +117,9 @@ def _lighter_frontend() -> bool:
     (tests/test_runtime.py). $TAICHI_FLAP_FULL_DEBUG_INFO=1
     keeps Taichi's own frontend, carets and all (for work on the kernels, and for
     tools/bench_startup.py's baseline)."""
-    if tuple(ti.__version__[:2]) != (1, 7) or os.environ.get(FULL_DEBUG_ENV) == "1":
-        return False
+    if (_LIGHTER or tuple(ti.__version__[:2]) != (1, 7)
+            or os.environ.get(FULL_DEBUG_ENV) == "1"):
+        return
     from taichi.lang import kernel_impl
     from taichi.lang.ast import ast_transformer_utils as utils
 
@@ -137,7 +139,7 @@ def _lighter_frontend() -> bool:
 
     utils.ASTTransformerContext.get_pos_info = pos_info
     kernel_impl.getsourcelines = source_lines
-    return True
+    _LIGHTER.append(True)
 
 
 def _init(**kw):

@@ -71,8 +71,9 @@ def _side_view(ax, sc, q) -> None:
     tail = P.p_A + P.R_A @ np.array([-20e-3, 0, 0])
     ax.plot([head[0], P.p_A[0], tail[0]], [head[2], P.p_A[2], tail[2]], "b-", lw=1.6,
             solid_capstyle="round")
-    X_W = wing.mesh(sc.planform, 1, 6)[0]              # (3, 2, 7): leading, trailing edge
-    rim_W = np.concatenate([X_W[:, 0, :], X_W[:, 1, ::-1]], axis=1)
+    X_P = wing.mesh(sc.planform, 1, 6)[0]        # (3, 2, 7) in the planform frame, x aft
+    X_W = np.stack([-X_P[0], X_P[1], X_P[2]])    # W has the chord along -x_W (coupled.wing_mesh)
+    rim_W = np.concatenate([X_W[:, 0, :], X_W[:, 1, ::-1]], axis=1)   # leading, trailing edge
     rim_I = P.p_W[:, None] + P.R_W @ rim_W
     ax.fill(rim_I[0], rim_I[2], facecolor=(1.0, 0.3, 0.3, 0.35), edgecolor="r", lw=0.8)
 
