@@ -193,6 +193,10 @@ def test_cli_end_to_end_writes_the_three_files(spanwise_study):
     assert a["values"][-1] == pytest.approx(3.6011, abs=5e-4)
     assert a["classification"] in ("monotone", "oscillatory", "divergent")
     assert (out / "convergence.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # how busy the workers were: the levels' own run times, which two workers' time bounds
+    sched = doc["schedule"]
+    assert sched["workers"] == 2 and 0.0 < sched["busy"] <= 1.0
+    assert sum(lv["wall_s"] for lv in doc["levels"]) <= 2 * sched["wall_s"]
     assert not list(out.glob(".*"))                         # no temporary files left
     threads = max(1, (os.cpu_count() or 1) // 2)
     for lv in doc["levels"]:

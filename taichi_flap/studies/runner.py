@@ -223,13 +223,17 @@ def default_workers() -> int:
 
 
 def run_levels(levels: Iterable[Level], workers: int | None = None, executor=None,
-               on_done: Callable[[Outcome, int, int], None] | None = None) -> list[Outcome]:
+               on_done: Callable[[Outcome, int, int], None] | None = None,
+               schedule: dict | None = None) -> list[Outcome]:
     """Run every level not finished before; return one Outcome per level, in level order.
 
     workers: processes (default os.cpu_count(), at most one per level to run; 1 runs in this
     process). executor: one to use instead (its ``threads`` attribute, if any, is passed to
     the workers). on_done(outcome, done, total) is called in this process as each level
-    finishes, resumed ones first."""
+    finishes, resumed ones first. schedule: a dict that receives how the levels were run:
+    "workers" (None for a cluster, whose size is its own), "wall_s" (from the first
+    submission to the last result) and "busy" (the levels' own run times over workers x
+    wall_s: the rest is the workers' start-up and idling; None when nothing ran)."""
     levels = list(levels)
     total = len(levels)
     outcomes: dict[int, Outcome] = {}
@@ -247,7 +251,10 @@ def run_levels(levels: Iterable[Level], workers: int | None = None, executor=Non
         if own:
             executor = executor_for(workers, None, len(todo))
         threads = getattr(executor, "threads", None)
+        n_workers = (getattr(executor, "workers", None) if not isinstance(executor, InProcess)
+                     else 1)
         futures = {}
+        t0 = time.perf_counter()
         try:
             # the finest (slowest) first: the pool's last jobs are then the short ones
             for lv in sorted(todo, key=lambda lv: -lv.index):
@@ -275,4 +282,9 @@ def run_levels(levels: Iterable[Level], workers: int | None = None, executor=Non
             raise
         if own:
             executor.close()
+        if schedule is not None:
+            wall = time.perf_counter() - t0
+            ran = sum(outcomes[lv.index].wall_s or 0.0 for lv in todo)
+            schedule.update(workers=n_workers, wall_s=wall,
+                            busy=ran / (n_workers * wall) if n_workers and wall > 0 else None)
     return [outcomes[lv.index] for lv in levels]

@@ -163,9 +163,12 @@ def execute(p: Plan, workers: int | None = None, quiet: bool = False, executor=N
     def on_done(oc, done, total):
         say(_progress_line(p, p.metrics, oc, done, total))
 
-    outcomes = runner.run_levels(p.levels, workers=workers, executor=executor, on_done=on_done)
+    schedule = {}
+    outcomes = runner.run_levels(p.levels, workers=workers, executor=executor, on_done=on_done,
+                                 schedule=schedule)
     names, table, notes = _metric_table(p, outcomes)
     doc = document(p, outcomes, names, table, notes)
+    doc["schedule"] = schedule or None
     text = json_text(doc)
     atomic_write(p.outdir / "convergence.csv", _csv(p, outcomes, names, table))
     atomic_write(p.outdir / "convergence.json", text)
@@ -174,6 +177,10 @@ def execute(p: Plan, workers: int | None = None, quiet: bool = False, executor=N
     plots.write_convergence_figure(p.outdir / "convergence.png", doc)
     for n in notes:
         say(f"note: {n}")
+    if schedule.get("busy") is not None:
+        say(f"workers busy {schedule['busy']:.0%} of {schedule['workers']} x "
+            f"{schedule['wall_s']:.1f} s (the levels' own run times; the rest is the workers' "
+            "start-up and waiting for the last level)")
     for m, a in doc["metrics"].items():
         tell(_result_line(m, a))
     for w in doc["warnings"]:
