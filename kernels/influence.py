@@ -20,12 +20,24 @@ right side, aft edge, left side, is
 
 and a trailing-edge ring with its nascent row is + sp(nc-1, j) + ch(nc-1, j+1) + ch(nc, j+1)
 - sp(nc+1, j) - ch(nc, j) - ch(nc-1, j).
+
+A row is computed ROW_BLOCK segments at a time into a local buffer, which is then stored.
+Taichi 1.7's CPU code reloads every array argument's address from the argument list after
+each store to an array (LLVM cannot tell that the store does not hit the list), so a loop
+that stores W[i, s] at every segment is not vectorised. Measured here on one thread (840
+points x 115 segments with their images): 8.7e7 evaluations/s storing each, 2.5e8 as a plain
+sum (no stores), 1.35e8 through a buffer of 32 (1.05e8 with 16, 1.14e8 with 64). In a
+tethered butterfly period the evaluation's parallel loop took 0.19 ms at its cheapest steps
+instead of 0.25, with the same numbers to the bit (tools/same_loads.py, all shipped scenes).
 """
 import taichi as ti
 
 from . import settings
 
 from .biot_savart import FOUR_PI_INV, mirrored_pair_velocity, segment_velocity
+
+# segments a row computes into a local buffer before storing them (influence_row)
+ROW_BLOCK = 32
 
 
 @ti.func
@@ -42,17 +54,26 @@ def influence_row(i, seg_a: ti.template(), seg_b: ti.template(), seg_c2: ti.temp
     nx = normal[0, i]
     ny = normal[1, i]
     nz = normal[2, i]
-    # the inner loops vectorise over segments (the symmetry test stays outside them)
-    if symmetric != 0:
-        for s in range(n_block):
-            vx, vy, vz = mirrored_pair_velocity(px, py, pz, seg_a, seg_b, s, 1.0, seg_c2[s])
-            W[i, s] = FOUR_PI_INV * (nx * vx + ny * vy + nz * vz)
-    else:
-        for s in range(n_block):
-            vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
-                                          seg_b[0, s], seg_b[1, s], seg_b[2, s], 1.0,
-                                          seg_c2[s])
-            W[i, s] = FOUR_PI_INV * (nx * vx + ny * vy + nz * vz)
+    # ROW_BLOCK segments at a time into a local buffer, which cannot alias the argument list
+    # (module docstring: a store to W in the loop would keep it from vectorising)
+    for q in range((n_block + ROW_BLOCK - 1) // ROW_BLOCK):
+        s0 = q * ROW_BLOCK
+        s1 = ti.min(s0 + ROW_BLOCK, n_block)
+        buf = ti.Vector.zero(ti.f64, ROW_BLOCK)
+        # the inner loops vectorise over segments (the symmetry test stays outside them)
+        if symmetric != 0:
+            for s in range(s0, s1):
+                vx, vy, vz = mirrored_pair_velocity(px, py, pz, seg_a, seg_b, s, 1.0,
+                                                    seg_c2[s])
+                buf[s - s0] = nx * vx + ny * vy + nz * vz
+        else:
+            for s in range(s0, s1):
+                vx, vy, vz = segment_velocity(px, py, pz, seg_a[0, s], seg_a[1, s],
+                                              seg_a[2, s], seg_b[0, s], seg_b[1, s],
+                                              seg_b[2, s], 1.0, seg_c2[s])
+                buf[s - s0] = nx * vx + ny * vy + nz * vz
+        for s in range(s0, s1):
+            W[i, s] = FOUR_PI_INV * buf[s - s0]
 
 
 @ti.func
