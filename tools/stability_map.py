@@ -23,6 +23,7 @@ rigid wing's block); prints the table. --plot-only redraws the figure from the C
 from __future__ import annotations
 
 import argparse
+import concurrent.futures as cf
 import csv
 import io
 import json
@@ -170,19 +171,26 @@ def main(argv=None) -> int:
                sc0.torsion.stiffness, sc0.torsion.damping_ratio)
         return 0
     t0 = time.perf_counter()
-    ex = runner.executor_for(args.workers)
+    ex = runner.Metered(runner.executor_for(args.workers))
     rigid = stability.multipliers_of(scene.load(RIGID), ex)
     rigid_abs = rigid["modes"][0]["abs"]
     atomic_write(out / "rigid.json", json.dumps(rigid, indent=2) + "\n")
     mus = ", ".join(f"{m['abs']:.4f}" for m in rigid["modes"])
     print(f"rigid wing: |mu| {mus} ({rigid['wall_s']:.0f} s)", flush=True)
     table = ex.submit(feedforward_table, (sc0, getattr(ex, "threads", None))).result()
+    grid = [(f, z) for z in args.zetas for f in args.k_factors]
     rows = []
     print(" K/K_paper  zeta   f_n,air/f  zeta_air   |mu| (4 largest)                 wall s")
-    for z in args.zetas:
-        for f in args.k_factors:
+    # the points at once, each in a thread of this process that submits its flights to the
+    # one pool: one point's serial part (its warm-up) then overlaps another's differences,
+    # and no worker waits for a point to finish (one point at a time left a worker idle
+    # while each warm-up ran)
+    concurrent = max(1, ex.workers or 1) if not isinstance(ex.inner, runner.InProcess) else 1
+    with cf.ThreadPoolExecutor(max_workers=concurrent) as threads:
+        blocks = threads.map(lambda fz: stability.multipliers_of(point(sc0, table, *fz), ex),
+                             grid)
+        for (f, z), block in zip(grid, blocks):
             sc = point(sc0, table, f, z)
-            block = stability.multipliers_of(sc, ex)
             info = sc.torsion.summary()
             row = {"K": sc.torsion.stiffness, "K_factor": f, "zeta": z,
                    "fn_air_hz": info["natural_frequency_in_air_hz"],
@@ -197,6 +205,7 @@ def main(argv=None) -> int:
                   f"   {mus:32s} {block['wall_s']:6.0f}", flush=True)
             write_csv(out / "stability_map.csv", rows)   # after every point
     ex.close()
+    print(runner.busy_line(ex.report()) or "", flush=True)
     figure(out / "stability_map.png", rows, args.k_factors, args.zetas, rigid_abs,
            1.0 / sc0.period, sc0.torsion.stiffness, sc0.torsion.damping_ratio)
     print(f"rigid |mu| {rigid_abs:.4f}; wrote {out / 'stability_map.csv'} and "

@@ -210,7 +210,8 @@ def trim(args) -> int:
         return 2
     say = (lambda s: None) if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
     try:
-        executor = runner.executor_for(args.workers, args.scheduler, len(spec.names))
+        executor = runner.Metered(runner.executor_for(args.workers, args.scheduler,
+                                                      len(spec.names)))
     except (RuntimeError, OSError, ValueError) as exc:
         print(f"error: {str(exc)[:300]}", file=sys.stderr)
         return 2
@@ -220,7 +221,8 @@ def trim(args) -> int:
             found = scene_mod.load(outdir / "periodic.yaml")
             say("the Floquet multipliers of the found orbit ...")
             summary["floquet"] = stability.multipliers_of(found, executor)
-            periodic.write_summary(outdir, summary)
+        summary["schedule"] = executor.report()
+        periodic.write_summary(outdir, summary)
     except KeyboardInterrupt:
         executor.close(cancel=True)
         print(f"interrupted: {outdir / 'search.csv'} keeps the evaluations done; the same "
@@ -240,6 +242,10 @@ def trim(args) -> int:
               file=sys.stderr)
         return 2
     executor.close()
+    busy = runner.busy_line(summary["schedule"])
+    if busy:
+        say(f"{busy} (the flights' own run times; the rest is the workers' start-up, idle "
+            "workers at the end of a batch and the search's own steps)")
     res = summary["residuals"]
     print(f"{sc.name}: J = {summary['J']:.4e} after {summary['evaluations']} evaluations "
           f"({summary['evaluations_run']} run, {summary['wall_s']:.0f} s); residuals dz = "
@@ -307,8 +313,8 @@ def floquet(args) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     try:
-        executor = runner.executor_for(args.workers, args.scheduler, 2 * len(
-            stability.map_states(sc)))
+        executor = runner.Metered(runner.executor_for(args.workers, args.scheduler, 2 * len(
+            stability.map_states(sc))))
     except (RuntimeError, OSError, ValueError) as exc:
         print(f"error: {str(exc)[:300]}", file=sys.stderr)
         return 2
@@ -338,6 +344,11 @@ def floquet(args) -> int:
         return 1
     executor.close()
     block["scene"], block["overrides"] = str(args.scene), over
+    block["schedule"] = executor.report()
+    busy = runner.busy_line(block["schedule"])
+    if busy:
+        print(f"{busy} (the flights' own run times; the rest is the workers' start-up, idle "
+              "workers at the end of a batch and the solves between batches)", file=sys.stderr)
     if args.out:
         try:
             atomic_write(args.out, json_text(block))

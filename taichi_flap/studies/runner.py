@@ -24,6 +24,7 @@ import concurrent.futures as cf
 import json
 import multiprocessing
 import os
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -207,6 +208,82 @@ class DaskCluster:
         self.client.close()
 
 
+def _timed(fn, *args):
+    """(seconds, fn(*args)): a job and its own run time, measured where it runs (Metered)."""
+    t0 = time.perf_counter()
+    value = fn(*args)
+    return time.perf_counter() - t0, value
+
+
+class _MeteredFuture:
+    """A future of Metered: the job's value, its run time added to the meter once."""
+
+    def __init__(self, meter: "Metered", inner):
+        self._meter, self._inner = meter, inner
+        self._counted = False
+
+    def result(self):
+        seconds, value = self._inner.result()
+        with self._meter._lock:          # a study may wait on its futures from threads
+            if not self._counted:
+                self._counted = True
+                self._meter.busy_s += seconds
+        return value
+
+    def exception(self):
+        return self._inner.exception()
+
+
+class Metered:
+    """An executor's calls, metered: how busy its workers were.
+
+    Wraps any executor of this module (or one like them). Every job runs inside _timed in
+    its worker, so that what comes back is its own run time, without the queueing, the
+    worker's start-up or the pickling; ``report()`` then gives the jobs' run time over
+    workers x the wall time since the meter was made: 1 when every worker ran a job all the
+    time, less for the start-up, the idle workers at the end of a batch and the parent's
+    own work between batches (a search's step, a solve)."""
+
+    def __init__(self, executor):
+        self.inner = executor
+        self.workers = getattr(executor, "workers", None)
+        self.threads = getattr(executor, "threads", None)
+        self.busy_s = 0.0
+        self.jobs = 0
+        self._lock = threading.Lock()
+        self._t0 = time.perf_counter()
+
+    def submit(self, fn, *args):
+        with self._lock:
+            self.jobs += 1
+        return _MeteredFuture(self, self.inner.submit(_timed, fn, *args))
+
+    def as_completed(self, futures):
+        futures = list(futures)
+        by_inner = {id(f._inner): f for f in futures}
+        for inner in self.inner.as_completed([f._inner for f in futures]):
+            yield by_inner[id(inner)]
+
+    def close(self, cancel: bool = False):
+        self.inner.close(cancel)
+
+    def report(self) -> dict:
+        """{"workers", "jobs", "wall_s", "busy"}: busy is None without a known worker count
+        (a cluster's is its own) or before any wall time."""
+        wall = time.perf_counter() - self._t0
+        busy = self.busy_s / (self.workers * wall) if self.workers and wall > 0 else None
+        return {"workers": self.workers, "jobs": self.jobs, "wall_s": wall, "busy": busy}
+
+
+def busy_line(schedule: dict | None) -> str | None:
+    """The one line a study ends with: "workers busy 94 % of 2 x 45.8 s" (None: nothing
+    ran, or a cluster of unknown size)."""
+    if not schedule or schedule.get("busy") is None:
+        return None
+    return (f"workers busy {100 * schedule['busy']:.0f} % of {schedule['workers']} x "
+            f"{schedule['wall_s']:.1f} s")
+
+
 def executor_for(workers: int | None, scheduler: str | None = None, jobs: int | None = None):
     """The executor a command asked for: a Dask cluster for --scheduler, one process for
     --workers 1, else a process pool of --workers (default: the CPU count, at most jobs)."""
@@ -230,10 +307,8 @@ def run_levels(levels: Iterable[Level], workers: int | None = None, executor=Non
     workers: processes (default os.cpu_count(), at most one per level to run; 1 runs in this
     process). executor: one to use instead (its ``threads`` attribute, if any, is passed to
     the workers). on_done(outcome, done, total) is called in this process as each level
-    finishes, resumed ones first. schedule: a dict that receives how the levels were run:
-    "workers" (None for a cluster, whose size is its own), "wall_s" (from the first
-    submission to the last result) and "busy" (the levels' own run times over workers x
-    wall_s: the rest is the workers' start-up and idling; None when nothing ran)."""
+    finishes, resumed ones first. schedule: a dict that receives how the levels were run,
+    Metered.report()'s (nothing when every level was finished before)."""
     levels = list(levels)
     total = len(levels)
     outcomes: dict[int, Outcome] = {}
@@ -251,10 +326,8 @@ def run_levels(levels: Iterable[Level], workers: int | None = None, executor=Non
         if own:
             executor = executor_for(workers, None, len(todo))
         threads = getattr(executor, "threads", None)
-        n_workers = (getattr(executor, "workers", None) if not isinstance(executor, InProcess)
-                     else 1)
+        meter = Metered(executor)
         futures = {}
-        t0 = time.perf_counter()
         try:
             # the finest (slowest) first: the pool's last jobs are then the short ones
             for lv in sorted(todo, key=lambda lv: -lv.index):
@@ -263,10 +336,10 @@ def run_levels(levels: Iterable[Level], workers: int | None = None, executor=Non
                     (lv.folder / LEVEL_FILE).unlink()     # an interrupted run is not done
                 except FileNotFoundError:
                     pass
-                fut = executor.submit(run_level, lv.scene, str(lv.folder), lv.overrides,
-                                      lv.values, threads)
+                fut = meter.submit(run_level, lv.scene, str(lv.folder), lv.overrides,
+                                   lv.values, threads)
                 futures[fut] = lv
-            for fut in executor.as_completed(list(futures)):
+            for fut in meter.as_completed(list(futures)):
                 lv = futures[fut]
                 try:
                     r = fut.result()
@@ -283,8 +356,5 @@ def run_levels(levels: Iterable[Level], workers: int | None = None, executor=Non
         if own:
             executor.close()
         if schedule is not None:
-            wall = time.perf_counter() - t0
-            ran = sum(outcomes[lv.index].wall_s or 0.0 for lv in todo)
-            schedule.update(workers=n_workers, wall_s=wall,
-                            busy=ran / (n_workers * wall) if n_workers and wall > 0 else None)
+            schedule.update(meter.report())
     return [outcomes[lv.index] for lv in levels]

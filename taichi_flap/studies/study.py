@@ -177,10 +177,10 @@ def execute(p: Plan, workers: int | None = None, quiet: bool = False, executor=N
     plots.write_convergence_figure(p.outdir / "convergence.png", doc)
     for n in notes:
         say(f"note: {n}")
-    if schedule.get("busy") is not None:
-        say(f"workers busy {schedule['busy']:.0%} of {schedule['workers']} x "
-            f"{schedule['wall_s']:.1f} s (the levels' own run times; the rest is the workers' "
-            "start-up and waiting for the last level)")
+    busy = runner.busy_line(schedule)
+    if busy:
+        say(f"{busy} (the levels' own run times; the rest is the workers' start-up and "
+            "waiting for the last level)")
     for m, a in doc["metrics"].items():
         tell(_result_line(m, a))
     for w in doc["warnings"]:
