@@ -17,6 +17,7 @@ not stopped (same scene, same backend).
 """
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -100,10 +101,54 @@ def _digest(sc) -> str:
     return scene_digest(sc.raw)
 
 
+def _write_failure(out: Path, exc: OSError) -> str:
+    """The error of a result that could not be written (a full disk): what is on disk is
+    whole (run_folder.Stream.flush) and the last checkpoint is kept, to resume from."""
+    from .files import run_folder
+
+    how = (f"; its last checkpoint is kept: free space and resume with --resume {out}"
+           if (out / run_folder.CHECKPOINT).is_file() else "")
+    return f"cannot write the results to {out}: {exc.strerror or exc}{how}"
+
+
+def _pictures(out: Path, sc, r, recorder, folder, wing_model: bool,
+              interrupted: bool) -> list:
+    """The pictures and snapshot files after a run's results are on disk; the paths of the
+    pictures. One that cannot be written (a full disk) is a warning on stderr, and the run's
+    results stand (docs/outputs.md)."""
+    notes = []
+    if not wing_model and r.table.shape[0] > 1 and not interrupted:
+        from .viz import plots
+
+        try:
+            plots.write_flight_figures(out, r)
+        except OSError as exc:
+            notes.append(f"the flight's figures were not written: {exc.strerror or exc}")
+    if recorder is not None and recorder.error is not None:
+        notes.append(f"the snapshots stopped after {len(recorder.taken)}: "
+                     f"{recorder.error.strerror or recorder.error}")
+    if recorder is not None and recorder.taken and not interrupted:
+        from .viz import pictures
+
+        try:
+            pictures.after_run(out, sc.output)
+        except OSError as exc:
+            notes.append(f"the fields or the video were not written: {exc.strerror or exc}")
+    for note in notes:                  # warnings: printed even when quiet
+        print(f"taichi_flap: warning: {note}", file=sys.stderr)
+    try:
+        return [out / f for f in folder.write_manifest(not interrupted, sc.name)
+                if f.endswith((".png", ".mp4"))]
+    except OSError as exc:
+        print(f"taichi_flap: warning: {out}/manifest.json not updated: {exc.strerror or exc}",
+              file=sys.stderr)
+        return []
+
+
 def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool = True, *,
         progress: Callable[[int, int], None] | None = None, arch: str | None = None,
         stop: Callable[[], bool] | None = None, overwrite: bool = False, resume: bool = False,
-        checkpoint_every: float | None = None) -> Result:
+        checkpoint_every: float | None = None, memory_check: bool = True) -> Result:
     """Run one scene and return its Result.
 
     scene_or_path: a scene file, a scene mapping, or a scene from ``scene.load``.
@@ -123,7 +168,11 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     resume: continue the run in ``outdir`` from its checkpoint (the same scene; OutputError
     for another one or a folder without a checkpoint).
     checkpoint_every: seconds between checkpoints (default monitor.CHECKPOINT_SECONDS; 0: only
-    when stopped).
+    when stopped; the first comes earlier, monitor.FIRST_CHECKPOINT_SECONDS). A bad one, or an
+    empty outdir, is a ValueError, as the command line refuses them (exit 2).
+    memory_check: refuse (SceneError) a scene whose estimated memory (scene/budget.py)
+    would not fit this machine, before anything is written; the estimate is in the
+    summary (``estimate``) either way, and on stderr unless quiet.
 
     The first run initialises Taichi for the process (taichi_flap/core/runtime.py) and holds the
     BLAS behind NumPy to one thread from then on, for the caller's own NumPy too.
@@ -131,8 +180,20 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
     from .core.version import __version__
     from .core import monitor as monitor_mod
     from .files import run_folder
+    from .scene import budget as budget_mod
 
     sc = load(scene_or_path, overrides)
+    checkpoint_every = monitor_mod.checkpoint_interval(checkpoint_every)
+    if outdir is not None and not str(outdir).strip():
+        raise ValueError("outdir: expected a folder, got an empty path")
+    cost = budget_mod.estimate(sc)
+    too_big = budget_mod.check_memory(cost) if memory_check else None
+    if too_big:
+        from .core.errors import SceneError
+
+        raise SceneError(str(sc.file), "", too_big)
+    if not quiet:
+        print(f"taichi_flap: {sc.name}: {cost.line()}", file=sys.stderr, flush=True)
     out = Path(outdir) if outdir is not None else None
     if resume and out is None:
         raise ValueError("resume needs the outdir of the run to continue")
@@ -150,81 +211,82 @@ def run(scene_or_path, overrides: dict | None = None, outdir=None, quiet: bool =
             raise OutputError(f"{out}: its checkpoint is of another scene than "
                               f"{str(sc.file)[:80]} (resume with the scene and overrides it "
                               "ran with: its scene.resolved.yaml)")
-    from .core import runtime
-
-    requested = arch or sc.arch
-    used = runtime.ensure(requested, quiet=quiet)
-    if ckpt is not None and str(ckpt["backend"]) != used:
-        raise OutputError(f"{out}: its checkpoint was computed on {ckpt['backend']}, this "
-                          f"process runs on {used}: resume it on the same backend")
-    wing_model = isinstance(sc, WingScene)
-    if wing_model:
-        from .engine import simulate as loop
-
-        columns = tuple(loop.COLUMNS)
-        units = loop.units(sc)
-        period_steps = (int(round(sc.motion.period / sc.dt)) if sc.motion.periodic else None)
-    else:
-        from .butterfly import flight as loop, records
-
-        columns = records.columns(sc)
-        units = {c: records.UNITS[c] for c in columns}
-        period_steps = sc.steps_per_period
-    # what ran, not only what was asked: a GPU request falls back to the CPU where there is
-    # none, and a process keeps the backend of its first run
-    extra = {"backend": {"requested": requested, "used": used,
-                         "cpu_threads": runtime.threads()}, "units": units}
-    recorder = _recorder(sc, out, () if ckpt is None else ckpt.get("recorder.taken", ()))
     stream = None
-    if folder is not None:
-        stream = run_folder.Stream(folder, sc.name, columns, as_written, dict(sc.raw), extra)
-        try:
-            stream.start(None if ckpt is None else ckpt["loop.table"])
-        except OSError as exc:
-            raise OutputError(f"cannot write the results to {out}: "
-                              f"{exc.strerror or exc}") from None
-    meta = {"scene_sha256": digest, "backend": used, "version": __version__}
-    extra_state = lambda: {**meta, **(recorder.state() if recorder is not None else {})}
-    watch = None
-    if stream is not None or stop is not None:
-        watch = monitor_mod.Monitor(
-            stream, period_steps, monitor_mod.CHECKPOINT_SECONDS if checkpoint_every is None
-            else checkpoint_every, stop, extra_state)
-    kw = dict(progress=progress, recorder=recorder, monitor=watch, resume=ckpt)
     try:
-        r = loop.run_wing(sc, **kw) if wing_model else loop.run(sc, **kw)
-    except OSError as exc:             # a flush or a checkpoint that could not be written
-        raise OutputError(f"cannot write the results to {out}: "
-                          f"{exc.strerror or exc}") from None
-    except monitor_mod.CheckpointMismatch as exc:
-        raise OutputError(f"{out}: its checkpoint does not fit this scene's run "
-                          f"({exc})") from None
-    interrupted = bool(r.summary.pop("interrupted", False))
-    if recorder is not None:
-        recorder.finish()
-    figures = []
-    if stream is not None:
+        from .core import runtime
+
+        requested = arch or sc.arch
+        used = runtime.ensure(requested, quiet=quiet)
+        if ckpt is not None and str(ckpt["backend"]) != used:
+            raise OutputError(f"{out}: its checkpoint was computed on {ckpt['backend']}, this "
+                              f"process runs on {used}: resume it on the same backend")
+        wing_model = isinstance(sc, WingScene)
+        if wing_model:
+            from .engine import simulate as loop
+
+            columns = tuple(loop.COLUMNS)
+            units = loop.units(sc)
+            period_steps = (int(round(sc.motion.period / sc.dt)) if sc.motion.periodic else None)
+        else:
+            from .butterfly import flight as loop, records
+
+            columns = records.columns(sc)
+            units = {c: records.UNITS[c] for c in columns}
+            period_steps = sc.steps_per_period
+        # what ran, not only what was asked: a GPU request falls back to the CPU where there is
+        # none, and a process keeps the backend of its first run
+        extra = {"backend": {"requested": requested, "used": used,
+                             "cpu_threads": runtime.threads()}, "units": units,
+                 "estimate": cost.summary()}
+        recorder = _recorder(sc, out, () if ckpt is None else ckpt.get("recorder.taken", ()))
+        if folder is not None:
+            stream = run_folder.Stream(folder, sc.name, columns, as_written, dict(sc.raw), extra)
+            try:
+                stream.start(None if ckpt is None else ckpt["loop.table"])
+            except OSError as exc:
+                raise OutputError(f"cannot write the results to {out}: "
+                                  f"{exc.strerror or exc}") from None
+        meta = {"scene_sha256": digest, "backend": used, "version": __version__}
+        extra_state = lambda: {**meta, **(recorder.state() if recorder is not None else {})}
+        watch = None
+        if stream is not None or stop is not None:
+            watch = monitor_mod.Monitor(
+                stream, period_steps, monitor_mod.CHECKPOINT_SECONDS if checkpoint_every is None
+                else checkpoint_every, stop, extra_state)
+        kw = dict(progress=progress, recorder=recorder, monitor=watch, resume=ckpt)
         try:
-            stream.flush(r.table, r.table.shape[0], r.summary, complete=not interrupted,
-                         interrupted=interrupted)
+            r = loop.run_wing(sc, **kw) if wing_model else loop.run(sc, **kw)
+        except OSError as exc:             # a flush or a checkpoint that could not be written
+            raise OutputError(_write_failure(out, exc)) from None
+        except monitor_mod.CheckpointMismatch as exc:
+            raise OutputError(f"{out}: its checkpoint does not fit this scene's run "
+                              f"({exc})") from None
+        interrupted = bool(r.summary.pop("interrupted", False))
+        if recorder is not None:
+            recorder.finish()
+        figures = []
+        if stream is not None:
+            try:
+                stream.flush(r.table, r.table.shape[0], r.summary, complete=not interrupted,
+                             interrupted=interrupted)
+            except OSError as exc:
+                raise OutputError(_write_failure(out, exc)) from None
             if not interrupted:
                 stream.drop_checkpoint()
-            if not wing_model and r.table.shape[0] > 1 and not interrupted:
-                from .viz import plots
-
-                plots.write_flight_figures(out, r)
-            if recorder is not None and recorder.error is not None:
-                raise recorder.error
-            if recorder is not None and recorder.taken and not interrupted:
-                from .viz import pictures
-
-                pictures.after_run(out, sc.output)
-            figures = [out / f for f in folder.write_manifest(not interrupted, sc.name)
-                       if f.endswith((".png", ".mp4"))]
-        except OSError as exc:
-            raise OutputError(f"cannot write the results to {out}: "
-                              f"{exc.strerror or exc}") from None
-    return Result(summary=dict(r.summary, **extra, complete=not interrupted,
-                               interrupted=interrupted),
-                  columns=columns, table=r.table, outdir=out, error=r.error, scene=sc,
-                  units=units, interrupted=interrupted, figures=tuple(figures))
+            figures = _pictures(out, sc, r, recorder, folder, wing_model, interrupted)
+        return Result(summary=dict(r.summary, **extra, complete=not interrupted,
+                                   interrupted=interrupted),
+                      columns=columns, table=r.table, outdir=out, error=r.error, scene=sc,
+                      units=units, interrupted=interrupted, figures=tuple(figures))
+    except KeyboardInterrupt:
+        # stopped at once (a second signal, or one in Taichi's start-up before the loop
+        # watches for it): the folder's summary says so, with the rows it holds
+        if folder is not None:
+            try:
+                if stream is not None:
+                    stream.mark_interrupted()
+                else:
+                    run_folder.interrupted_before_start(folder, sc.name)
+            except OSError:
+                pass
+        raise

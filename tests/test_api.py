@@ -112,3 +112,54 @@ def test_the_readme_example_runs_as_written(tmp_path):
     assert 0.2 < float(cl) < 0.4 and unit == "-" and "('step', 't', 'CL', 'CD')" in rest[0]
     assert json.loads((tmp_path / "runs" / "steady_ar4" / "summary.json").read_text())[
         "complete"] is True
+
+
+@pytest.mark.parametrize("every", [-1, -1e-9, float("nan"), float("inf"), True, "60"])
+def test_the_api_refuses_the_checkpoint_interval_the_command_refuses(tmp_path, capsys, every):
+    """One check for both: what `--checkpoint-every` refuses (exit 2) the API refuses with a
+    ValueError before anything runs or a folder is made."""
+    with pytest.raises(ValueError, match="checkpoint_every: expected seconds >= 0"):
+        api.run(SCENE, outdir=tmp_path / "o", checkpoint_every=every)
+    assert not (tmp_path / "o").exists()
+    if not isinstance(every, (bool, str)):
+        p = tmp_path / "s.yaml"
+        p.write_text(json.dumps(SCENE))
+        with pytest.raises(SystemExit) as e:
+            cli.main(["run", str(p), "-o", str(tmp_path / "c"),
+                      f"--checkpoint-every={every!r}"])
+        assert e.value.code == 2 and "expected seconds >= 0" in capsys.readouterr().err
+
+
+def test_overrides_that_are_not_a_mapping_are_a_scene_error():
+    with pytest.raises(SceneError, match="expected a mapping of scene keys.*got list"):
+        api.run(SCENE, [("time.dt", 0.1)])
+    with pytest.raises(SceneError, match="got str"):
+        api.load(str(ROOT / "scenes" / "tethered.yaml"), "time.dt=0.1")
+
+
+def test_numpy_numbers_count_as_the_python_numbers_they_hold():
+    """A study or a notebook passes NumPy scalars: an np.int64 count is an integer, as an
+    np.float64 is a number; an np.bool_ is not a number."""
+    sc = api.load(SCENE, {"wing": {"panels": {"spanwise": np.int64(6)}},
+                          "time": {"dt": np.float64(0.1)}})
+    assert sc.ns == 6 and type(sc.ns) is int and sc.dt == 0.1
+    with pytest.raises(SceneError, match="wing.panels.chordwise: expected an integer"):
+        api.load(SCENE, {"wing": {"panels": {"chordwise": np.float64(2.5)}}})
+    with pytest.raises(SceneError, match="wing.panels.chordwise: expected an integer"):
+        api.load(SCENE, {"wing": {"panels": {"chordwise": np.bool_(True)}}})
+
+
+def test_an_empty_output_path_is_refused_by_the_command_and_the_api(tmp_path, capsys):
+    p = tmp_path / "s.yaml"
+    p.write_text(json.dumps(SCENE))
+    for argv in (["run", str(p), "-o", ""], ["run", str(p), "--resume", " "],
+                 ["converge", str(p), "--vary", "time.dt=0.2,0.1", "-o", ""],
+                 ["field", str(tmp_path), "-o", "f.txt"], ["render", str(tmp_path), "-o",
+                                                           "v.gif"]):
+        with pytest.raises(SystemExit) as e:
+            cli.main(argv)
+        assert e.value.code == 2, argv
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and ("empty" in err or "ending in" in err), err
+    with pytest.raises(ValueError, match="outdir: expected a folder"):
+        api.run(SCENE, outdir="")

@@ -280,6 +280,21 @@ def test_a_failed_level_exits_1_and_is_left_out_of_the_study(tmp_path, capsys, m
     assert runner.finished(lv[0]) and runner.finished(lv[1]) and not runner.finished(lv[2])
 
 
+def test_a_metric_typo_stops_the_study_at_its_first_level_with_exit_2(tmp_path, capsys):
+    """--metric steady.CL_alpha (not a key of the summary): the study stops when its first
+    level finishes, with one line that names the metric and the nearest keys, and runs no
+    other level (one worker: the levels run one at a time, finest first)."""
+    out = tmp_path / "typo"
+    argv = ["converge", AR4, "--vary", "wing.panels.spanwise=4,8,16", "--workers", "1",
+            "--metric", "steady.CL_alpha", "-o", str(out), "--quiet"]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--metric 'steady.CL_alpha': not in the summary.json" in err[0]
+    assert "steady.CL_alpha_per_rad" in err[0]                  # the nearest key
+    assert len(list(out.glob("level_*/summary.json"))) == 1
+    assert not (out / "convergence.json").exists()
+
+
 def test_the_steady_ar4_lift_slope_extrapolates_to_the_converged_lattice(tmp_path):
     """Chordwise and spanwise panels refined together, 2 x 8, 4 x 16, 8 x 32 (cosine spacing),
     extrapolate the steady CL_alpha of the AR 4 flat plate to within 0.5 % of the converged

@@ -66,3 +66,26 @@ def test_in_vacuum_the_block_asks_for_nothing():
     assert o.snapshot_times == () and o.field is None
     with pytest.raises(SceneError):
         _options({"snapshots": {"every": -1.0}}, fluid={"density": 0.0})
+
+
+def test_copies_of_a_field_time_are_one_field_and_the_fields_are_bounded():
+    """Ten thousand copies of one time (a 60 kB file) draw one field, not ten thousand; more
+    than 100 distinct times, each a whole grid's velocities, are refused."""
+    o = _options({"field": {"times": [0.048] * 9_990 + [0.0480000001, 0.0]}})
+    assert o.field.times == (0.0, 0.048)
+    with pytest.raises(SceneError, match=r"output\.field\.times: expected at most 100"):
+        _options({"field": {"times": [k * 1e-4 for k in range(101)]}})
+    with pytest.raises(SceneError, match=r"output\.field: expected at most 100 fields"):
+        _options({"snapshots": {"every": 0.0005}, "field": {"plane": "xz"}})
+
+
+def test_an_outline_of_too_many_points_is_refused():
+    le = [[i * 1e-3, 0.0] for i in range(1001)]
+    te = [[i * 1e-3, 0.1] for i in range(1001)]
+    data = scene.read_yaml("scenes/validation/steady_ar4.yaml")
+    data["wing"]["planform"] = {"kind": "outline", "leading_edge": le, "trailing_edge": te}
+    with pytest.raises(SceneError, match=r"wing\.planform\.leading_edge: expected at most 1000"):
+        scene.parse(data, "steady_ar4.yaml")
+    data["wing"]["planform"]["leading_edge"] = le[::10]
+    data["wing"]["planform"]["trailing_edge"] = te[::10]
+    assert scene.parse(data, "steady_ar4.yaml").planform.semispan == pytest.approx(1.0)

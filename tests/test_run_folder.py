@@ -1,7 +1,9 @@
 """A run's output folder (taichi_flap/files/run_folder.py, monitor.py): results streamed while the
 run computes, a stop at the end of a step that keeps them, checkpoints from which a resumed
 run is bitwise the uninterrupted one, and a folder that a run owns."""
+import errno
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -120,6 +122,139 @@ def test_a_resumed_wing_run_is_bitwise_the_uninterrupted_one(tmp_path, uninterru
     assert min(times) < 17 * 0.1 < max(times)        # taken before the stop and after it
 
 
+class FullDisk:
+    """The output folder's disk filling up once armed: from then on every file write of
+    run_folder (its appends, atomic writes and checkpoints) fails with ENOSPC, the first
+    append after writing part of its bytes (a torn row, as on a real full disk)."""
+
+    def __init__(self, monkeypatch, checkpoint_fits=False):
+        self.armed = False
+        real_write, real_atomic, real_npz = os.write, run_folder.atomic_write, run_folder.write_npz
+        torn = [False]
+
+        def full():
+            return OSError(errno.ENOSPC, "No space left on device")
+
+        def write(fd, data):
+            if not self.armed:
+                return real_write(fd, data)
+            if not torn[0] and len(data) > 1:
+                torn[0] = True
+                return real_write(fd, bytes(data[:len(data) // 2]))
+            raise full()
+
+        def atomic(path, data):
+            if self.armed:
+                raise full()
+            real_atomic(path, data)
+
+        def npz(path, arrays):
+            if self.armed and not checkpoint_fits:
+                raise full()
+            real_npz(path, arrays)
+
+        monkeypatch.setattr(run_folder.os, "write", write)
+        monkeypatch.setattr(run_folder, "atomic_write", atomic)
+        monkeypatch.setattr(run_folder, "write_npz", npz)
+
+    def arm_at(self, step):
+        def progress(done, total):
+            if done == step:
+                self.armed = True
+        return progress
+
+
+@pytest.mark.parametrize("checkpoint_fits", [False, True])
+def test_a_full_disk_tears_nothing_and_the_run_resumes_once_space_is_freed(
+        tmp_path, uninterrupted, monkeypatch, checkpoint_fits):
+    """The disk fills after step 12 of a run that checkpoints every step (the checkpoint
+    the first write to fail, or the last to fit, the rows' append then torn): the run
+    stops with one line that says how to resume; the time series holds whole rows only
+    (numpy reads it), as many as summary.json's steps; a checkpoint is kept; with space
+    again, --resume gives the uninterrupted run's bytes."""
+    full, full_dir = uninterrupted(WING, None)
+    out = tmp_path / "full"
+    disk = FullDisk(monkeypatch, checkpoint_fits)
+    with pytest.raises(api.OutputError, match="No space left on device.*--resume"):
+        api.run(WING, outdir=out, checkpoint_every=1e-9, progress=disk.arm_at(12))
+    disk.armed = False
+    summary = json.loads((out / "summary.json").read_text())
+    rows = np.genfromtxt(out / "timeseries.csv", delimiter=",", skip_header=1, ndmin=2)
+    assert rows.shape == (summary["steps"], len(full.columns)) and summary["steps"] >= 11
+    assert not summary["complete"]
+    np.testing.assert_allclose(rows, full.table[:len(rows)], rtol=1e-9, atol=1e-12)
+    assert run_folder.read_checkpoint(out / run_folder.CHECKPOINT)["loop.table"].shape[0] >= 11
+    res = api.run(WING, outdir=out, resume=True)
+    assert np.array_equal(res.table, full.table)
+    assert (out / "timeseries.csv").read_bytes() == (full_dir / "timeseries.csv").read_bytes()
+
+
+def test_a_snapshot_that_cannot_be_written_is_a_warning_and_the_run_goes_on(
+        tmp_path, monkeypatch, capsys):
+    """Only the snapshots' disk is full: the run completes with its results (exit 0) and
+    one warning line on stderr names what was not written."""
+    from taichi_flap.files import snapshots as snaps
+
+    real = snaps.write
+    calls = [0]
+
+    def write(path, arrays):
+        calls[0] += 1
+        if calls[0] > 2:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        real(path, arrays)
+
+    monkeypatch.setattr(snaps, "write", write)
+    p = tmp_path / "s.yaml"
+    p.write_text(yaml.safe_dump(WING))
+    out = tmp_path / "out"
+    capsys.readouterr()
+    assert cli.main(["run", str(p), "-o", str(out), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: the snapshots stopped after 2: No space left on device" in err
+    summary, _, table = output.read_run(out)
+    assert summary["complete"] and table.shape[0] == summary["steps"] == 41
+    assert [f for f in _files(out) if f.startswith("snapshots/")] == [
+        "snapshots/0000.npz", "snapshots/0001.npz"]
+
+
+def test_an_interrupt_at_once_leaves_a_summary_marked_interrupted(tmp_path, monkeypatch):
+    """A KeyboardInterrupt (a second Ctrl-C, or one in Taichi's start-up before the loop
+    watches for signals) at any point: in start-up, before the results are begun, and in
+    the loop between two flushes. summary.json is valid, says interrupted and not
+    complete, and counts the rows on disk."""
+    from taichi_flap.core import runtime
+    from taichi_flap.engine import simulate
+
+    def boom(*a, **k):
+        raise KeyboardInterrupt
+
+    out = tmp_path / "startup"
+    with monkeypatch.context() as m:
+        m.setattr(runtime, "ensure", boom)
+        with pytest.raises(KeyboardInterrupt):
+            api.run(WING, outdir=out)
+    summary, _, _ = output.read_run(out) if (out / "timeseries.csv").exists() else (
+        json.loads((out / "summary.json").read_text()), None, None)
+    assert summary["interrupted"] is True and summary["complete"] is False
+    assert summary["steps"] == 0
+    out = tmp_path / "loop"
+    real = simulate.run_wing
+
+    def late(sc, **kw):
+        def progress(done, total):
+            if done == 23:
+                raise KeyboardInterrupt
+        return real(sc, **dict(kw, progress=progress))
+
+    monkeypatch.setattr(simulate, "run_wing", late)
+    with pytest.raises(KeyboardInterrupt):
+        api.run(WING, outdir=out, checkpoint_every=0)
+    summary, _, table = output.read_run(out)
+    assert summary["interrupted"] is True and summary["complete"] is False
+    assert table.shape[0] == summary["steps"]
+
+
 SNAPSHOTS = {"output": {"snapshots": {"every": 0.0096}}}
 
 
@@ -221,6 +356,42 @@ def test_overwrite_takes_a_run_folder_from_before_manifests(tmp_path):
     assert (out / "level.json").read_text() == "{}"
     assert "level.json" not in run_folder.read_manifest(out)["files"]
     assert output.read_run(out)[0]["complete"] is True
+
+
+def test_overwrite_removes_only_the_names_a_run_writes_whatever_the_manifest_lists(
+        tmp_path):
+    """A manifest edited to list a user's file (and one outside the folder) does not get
+    them removed by --overwrite: only the names a run writes go."""
+    out = tmp_path / "out"
+    api.run(WING, outdir=out)
+    (out / "thesis.tex").write_text("mine")
+    (tmp_path / "outside.txt").write_text("mine too")
+    m = run_folder.read_manifest(out)
+    m["files"] += ["thesis.tex", "../outside.txt"]
+    (out / run_folder.MANIFEST).write_text(json.dumps(m))
+    api.run(WING, outdir=out, overwrite=True)
+    assert (out / "thesis.tex").read_text() == "mine"
+    assert (tmp_path / "outside.txt").read_text() == "mine too"
+    assert "thesis.tex" not in run_folder.read_manifest(out)["files"]
+
+
+@pytest.mark.parametrize("text", ["{\"program\": \"taichi_flap\", \"files\": [", "[]",
+                                  "{\"program\": \"other\", \"files\": []}"])
+def test_a_folder_whose_manifest_is_not_ours_is_refused_with_one_line(tmp_path, capsys,
+                                                                       text):
+    """A torn, foreign or edited-beyond-recognition manifest.json: the run is refused
+    (exit 2, one line naming the file), --overwrite or not, and nothing is removed."""
+    out = tmp_path / "out"
+    api.run(WING, outdir=out)
+    (out / run_folder.MANIFEST).write_text(text)
+    before = _files(out)
+    p = tmp_path / "s.yaml"
+    p.write_text(yaml.safe_dump(WING))
+    capsys.readouterr()
+    assert cli.main(["run", str(p), "-o", str(out), "--quiet", "--overwrite"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "manifest.json is not a taichi_flap manifest" in err
+    assert _files(out) == before
 
 
 def test_an_unwritable_folder_is_found_before_anything_is_computed(tmp_path, monkeypatch):

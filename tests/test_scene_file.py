@@ -204,11 +204,25 @@ def test_a_1_mib_scene_is_still_read(tmp_path):
     ("2e-1", 0.2), ("1.0e5", 1e5), ("1.", 1.0), ("1.5e-5", 1.5e-5), ("-2.5E-2", -0.025),
     ("7", 7), ("-3", -3), ("0x1f", 31), ("1_000", 1000), ("'1e-3'", "1e-3"), ('"7"', "7"),
     ("e5", "e5"), ("1e", "1e"), ("1.2.3", "1.2.3"), ("2001-12-14", "2001-12-14"),
-    ("<<", "<<"), ("=", "="), ("yes", True), ("~", None), ("!!str 1e-3", "1e-3"),
+    ("<<", "<<"), ("=", "="), ("~", None), ("!!str 1e-3", "1e-3"),
+    # booleans as YAML 1.2 reads them: yes/no/on/off are text (YAML 1.1 made them booleans)
+    ("true", True), ("True", True), ("FALSE", False), ("yes", "yes"), ("No", "No"),
+    ("on", "on"), ("OFF", "OFF"), ("y", "y"),
 ])
 def test_yaml_1_2_floats_are_numbers_and_ints_stay_ints(loader, text, expected):
     v = scene_file.loads(f"v: {text}\n", loader=loader)["v"]
     assert v == expected and type(v) is type(expected)
+
+
+@pytest.mark.parametrize("text", ["yes", "on", "Off"])
+def test_a_yaml_1_1_boolean_is_refused_with_a_line_that_says_why(tmp_path, text):
+    p = tmp_path / "s.yaml"
+    p.write_text(with_value("wing.symmetric", text))
+    with pytest.raises(SceneError, match=r"wing\.symmetric: expected true or false, got "
+                                         r"'.*' \(scene files are YAML 1\.2"):
+        scene.load(p)
+    p.write_text(with_value("wing.symmetric", "false"))
+    assert scene.load(p).symmetric is False
 
 
 def test_exponent_numbers_load_and_quoted_numbers_do_not(tmp_path):

@@ -90,6 +90,28 @@ class Stop:
         return False
 
 
+def path_arg(text: str) -> str:
+    """A path on the command line: not empty (``-o ""`` would otherwise mean the default)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a path, got an empty one")
+    return text
+
+
+def suffixed(*suffixes: str):
+    """The type of a path argument whose file format is fixed: a path ending in one of
+    ``suffixes`` (case aside); anything else is refused rather than written in another
+    format under that name."""
+    def check(text: str) -> str:
+        path_arg(text)
+        if not text.lower().endswith(suffixes):
+            raise argparse.ArgumentTypeError(
+                f"expected a file name ending in {' or '.join(suffixes)} (the format written), "
+                f"got {text[:80]!r}")
+        return text
+    check.__name__ = "path"
+    return check
+
+
 def positive_int(text: str) -> int:
     try:
         n = int(text)
@@ -141,12 +163,18 @@ def finite_float(text: str) -> float:
     return _number(text, lambda v: True, "a number")
 
 
-def nonnegative_float(text: str) -> float:
-    return _number(text, lambda v: v >= 0, "a number >= 0")
-
-
 def positive_float(text: str) -> float:
     return _number(text, lambda v: v > 0, "a number > 0")
+
+
+def checkpoint_seconds(text: str) -> float:
+    """--checkpoint-every: core/monitor.checkpoint_interval's check, the API's too."""
+    from ..core.monitor import checkpoint_interval
+
+    try:
+        return checkpoint_interval(_number(text, lambda v: True, "seconds >= 0"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds >= 0, got {text[:40]!r}") from None
 
 
 def size(text: str) -> tuple[int, int]:

@@ -9,7 +9,8 @@ import sys
 import time
 from pathlib import Path
 
-from .args import Progress, finite_float, positive_float, positive_int, size, span
+from .args import (Progress, finite_float, positive_float, positive_int, size, span,
+                   suffixed)
 
 FIELD_HELP = """\
 The flow field of a run's snapshot, like the paper's Fig. 6: arrows of the induced
@@ -88,7 +89,8 @@ def add_field(sub) -> None:
                         "and the depth's range): one panel")
     f.add_argument("--spacing", type=positive_float, metavar="M",
                    help="between the arrows' lattice points, m")
-    f.add_argument("-o", "--out", metavar="FIG.png", help="the figure (default RUN_DIR/fields/"
+    f.add_argument("-o", "--out", type=suffixed(".png"), metavar="FIG.png",
+                   help="the figure (default RUN_DIR/fields/"
                    "field_T.png; the numbers are written beside it)")
 
 
@@ -135,7 +137,8 @@ def add_render(sub) -> None:
                        description=RENDER_HELP,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     v.add_argument("run_dir", metavar="RUN_DIR", help="a run's output folder with snapshots")
-    v.add_argument("-o", "--out", metavar="VIDEO.mp4", help="the video (default RUN_DIR/wake.mp4)")
+    v.add_argument("-o", "--out", type=suffixed(".mp4"), metavar="VIDEO.mp4",
+                   help="the video (default RUN_DIR/wake.mp4)")
     v.add_argument("--png", action="store_true", help="also each frame as frames/NNNN.png "
                    "beside the video")
     v.add_argument("--matplotlib", action="store_true",
@@ -193,7 +196,8 @@ def add_compare(sub) -> None:
                        "way Fig. 15 compares the rigid and the torsion wing: thorax x-z path, "
                        "pitch, pitch acceleration and the feathering angle beside theta_d.")
     k.add_argument("runs", nargs="+", metavar="RUN_DIR", help="output folders of runs")
-    k.add_argument("-o", "--out", required=True, metavar="FIG.png", help="the figure to write")
+    k.add_argument("-o", "--out", required=True, type=suffixed(".png"), metavar="FIG.png",
+                   help="the figure to write")
 
 
 def compare(args) -> int:

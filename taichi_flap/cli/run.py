@@ -8,7 +8,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .args import Progress, Stop, nonnegative_float
+from .args import Progress, Stop, checkpoint_seconds, path_arg
 
 RUN_HELP = """\
 Run a scene: a wing in a tunnel or the butterfly, tethered or free.
@@ -30,14 +30,16 @@ def add(sub) -> None:
     r = sub.add_parser("run", help="run a scene file", description=RUN_HELP,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("scene", help="scene YAML file")
-    r.add_argument("-o", "--out", help="output folder (default runs/<scene name>/)")
+    r.add_argument("-o", "--out", type=path_arg, help="output folder (default runs/<scene name>/)")
     r.add_argument("--overwrite", action="store_true",
                    help="replace the previous run in the output folder (its files alone)")
-    r.add_argument("--resume", metavar="OUTDIR",
+    r.add_argument("--resume", type=path_arg, metavar="OUTDIR",
                    help="continue the stopped or killed run in OUTDIR from its checkpoint")
-    r.add_argument("--checkpoint-every", type=nonnegative_float, metavar="SECONDS",
+    r.add_argument("--checkpoint-every", type=checkpoint_seconds, metavar="SECONDS",
                    default=None, help="seconds between checkpoints (default 60; 0: only "
                    "when stopped)")
+    r.add_argument("--no-memory-check", action="store_true",
+                   help="run even when the estimated memory exceeds 80 %% of this machine's")
     r.add_argument("--quiet", action="store_true", help="no progress bar, no summary line")
     r.add_argument("--arch", choices=("cpu", "gpu"), help="override the scene's backend")
 
@@ -67,8 +69,9 @@ def main(args) -> int:
         try:
             run = api.run(sc, outdir=outdir, quiet=args.quiet, progress=bar, arch=args.arch,
                           stop=stop, overwrite=args.overwrite, resume=bool(args.resume),
-                          checkpoint_every=args.checkpoint_every)
-        except api.OutputError as exc:
+                          checkpoint_every=args.checkpoint_every,
+                          memory_check=not args.no_memory_check)
+        except (api.OutputError, SceneError) as exc:
             bar.close()
             print(f"error: {exc}", file=sys.stderr)
             return 2

@@ -9,7 +9,7 @@ import math
 import sys
 from pathlib import Path
 
-from .args import positive_float, positive_int
+from .args import path_arg, positive_float, positive_int
 
 CONVERGE_HELP = """\
 A convergence study: run SCENE at several levels of one refinement, in parallel, and
@@ -120,7 +120,7 @@ def add_converge(sub) -> None:
     c.add_argument("--scheduler", metavar="ADDRESS",
                    help="run the levels on an existing Dask distributed cluster (e.g. "
                         "tcp://host:8786) instead of local processes")
-    c.add_argument("-o", "--out", metavar="OUTDIR",
+    c.add_argument("-o", "--out", type=path_arg, metavar="OUTDIR",
                    help="output folder (default runs/<scene name>-converge/)")
     c.add_argument("--quiet", action="store_true",
                    help="no progress lines (warnings are still written)")
@@ -159,6 +159,9 @@ def converge(args) -> int:
         return 2
     try:
         return study.execute(plan, workers=args.workers, quiet=args.quiet, executor=executor)
+    except study_plan.StudyError as exc:            # an asked-for metric that is not there
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     except OSError as exc:
         print(f"error: cannot write the study to {plan.outdir}: {exc.strerror or exc}",
               file=sys.stderr)
@@ -174,7 +177,7 @@ def add_trim(sub) -> None:
                        description=TRIM_HELP,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     t.add_argument("scene", help="a free-flight scene with a search block")
-    t.add_argument("-o", "--out", metavar="OUTDIR",
+    t.add_argument("-o", "--out", type=path_arg, metavar="OUTDIR",
                    help="output folder (default runs/<scene name>-trim/); a folder with a "
                         "search.csv resumes that search")
     t.add_argument("--workers", type=positive_int, metavar="N",
@@ -276,7 +279,7 @@ def add_floquet(sub) -> None:
                     help="evaluations at once (default: the CPU count)")
     fq.add_argument("--scheduler", metavar="ADDRESS",
                     help="evaluate on an existing Dask distributed cluster instead")
-    fq.add_argument("-o", "--out", metavar="FILE.json",
+    fq.add_argument("-o", "--out", type=path_arg, metavar="FILE.json",
                     help="write the multipliers there (default: print only)")
     fq.add_argument("--whole", action="store_true",
                     help="also the whole system's (body and wake) dominant multipliers")

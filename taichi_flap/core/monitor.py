@@ -8,17 +8,38 @@ when ``stop()`` says so (a signal, a caller's cancel). Knows nothing of the mode
 from __future__ import annotations
 
 import contextlib
+import math
 import time
 from typing import Callable
 
 FLUSH_SECONDS = 5.0            # the results reach the disk at least this often
 CHECKPOINT_SECONDS = 60.0      # the default of --checkpoint-every
+# the first checkpoint comes early: at the end of the warm-up (the first recorded row after
+# steps that recorded none), or this long after the start, whichever is first, so that a
+# run killed in its first minute can still be resumed (then every checkpoint_every)
+FIRST_CHECKPOINT_SECONDS = 10.0
+
+
+def checkpoint_interval(value) -> float | None:
+    """A caller's checkpoint_every, checked: None (the default), or a finite number of
+    seconds >= 0 (0: only at a stop); ValueError for anything else (a bool, text, a
+    negative or non-finite number). The one check of both the API and --checkpoint-every."""
+    if value is None:
+        return None
+    if hasattr(value, "item") and not isinstance(value, (list, tuple)):
+        value = value.item()            # a NumPy scalar
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"checkpoint_every: expected seconds >= 0, got {value!r:.40}")
+    if not (math.isfinite(value) and value >= 0):
+        raise ValueError(f"checkpoint_every: expected seconds >= 0, got {value!r}")
+    return float(value)
 
 
 class Monitor:
     """stream: a run_folder.Stream (None: nothing written, only ``stop`` is watched);
     period_steps: recorded steps of a period (the results are flushed at least once a
-    period), or None; checkpoint_every: s between checkpoints (None or 0: only at a stop);
+    period), or None; checkpoint_every: s between checkpoints (None or 0: only at a stop),
+    the first one earlier (FIRST_CHECKPOINT_SECONDS);
     stop: a callable that says True when the run should stop at the end of this step;
     extra_state: a callable giving more checkpoint entries (the snapshot recorder's)."""
 
@@ -32,6 +53,8 @@ class Monitor:
         now = time.perf_counter()
         self.last_flush = self.last_checkpoint = now
         self.flushed_rows = 0
+        self.checkpoints = 0           # written so far
+        self.warming = False           # a step so far recorded no row: a warm-up
 
     def __call__(self, rows: int, table, summary: Callable[[], dict],
                  state: Callable[[], dict]) -> bool:
@@ -41,12 +64,12 @@ class Monitor:
         if self.stream is None:
             return stopped
         now = time.perf_counter()
-        checkpoint = stopped or (self.checkpoint_every is not None
-                                      and now - self.last_checkpoint >= self.checkpoint_every)
+        checkpoint = stopped or self._due(rows, now)
         if checkpoint:
             extra = self.extra_state() if self.extra_state is not None else {}
             self.stream.checkpoint({**state(), **extra})
             self.last_checkpoint = now
+            self.checkpoints += 1
         per_period = (self.period_steps is not None
                       and rows - self.flushed_rows >= self.period_steps)
         # with each checkpoint too: the files then hold at least what it holds
@@ -54,6 +77,18 @@ class Monitor:
             self.stream.flush(table, rows, summary(), interrupted=stopped)
             self.last_flush, self.flushed_rows = now, rows
         return stopped
+
+
+    def _due(self, rows: int, now: float) -> bool:
+        """Whether a checkpoint is due after this step (FIRST_CHECKPOINT_SECONDS)."""
+        if self.checkpoint_every is None:
+            return False
+        if self.checkpoints == 0:
+            end_of_warmup = self.warming and rows > 0
+            self.warming = self.warming or rows == 0
+            return end_of_warmup or now - self.last_checkpoint >= min(
+                FIRST_CHECKPOINT_SECONDS, self.checkpoint_every)
+        return now - self.last_checkpoint >= self.checkpoint_every
 
 
 class CheckpointMismatch(ValueError):

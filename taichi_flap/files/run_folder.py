@@ -3,13 +3,15 @@
 Owns:
 - the claim on a folder (``claim``): made and checked writable before anything is computed;
   a folder that holds anything is refused unless it holds a previous run of taichi_flap
-  and ``overwrite`` is given, in which case that run's files are removed first (anything
-  else is left where it is and never listed);
+  and ``overwrite`` is given, in which case that run's files are removed first: only files
+  of the names a run writes, whatever the manifest says (anything else is left where it
+  is and never listed); a folder whose manifest.json is not one of ours is refused;
 - ``manifest.json``: the files this run wrote (relative paths, of the names in RUN_FILES),
   written at the claim and at every flush;
 - the streamed results (``Stream``): ``timeseries.csv`` appended as rows are computed (one
-  write per flush, then flush and fsync), ``summary.json`` rewritten at each flush with
-  ``"complete": false`` (and ``"interrupted"``) until the end, ``scene.yaml`` (the user's
+  write per flush, then fsync; a write that fails, on a full disk, is undone, so the rows
+  on disk are whole), ``summary.json`` rewritten at each flush with ``"complete": false``
+  (and ``"interrupted"``) until the end, its ``steps`` the rows on disk, ``scene.yaml`` (the user's
   file as written, comments included) and ``scene.resolved.yaml`` (the mapping that ran,
   overrides merged in: what readers of a run folder parse);
 - the checkpoint (``checkpoint.npz``): a flat dict of arrays written atomically, removed
@@ -17,8 +19,8 @@ Owns:
 
 Knows nothing of the models or of Taichi: rows, summaries and states arrive as arrays and
 dicts. Every file is written atomically except the time series, which only grows: a kill
-can leave a torn last line there, which ``output.read_run`` drops, and ``summary.json``'s
-``steps`` says how many rows are whole.
+(not a full disk) can leave a torn last line there, which ``output.read_run`` drops, and
+``summary.json``'s ``steps`` says how many rows are whole.
 """
 from __future__ import annotations
 
@@ -154,8 +156,9 @@ def claim(outdir, name: str, overwrite: bool = False, resume: bool = False) -> F
 
     Occupied: it holds any file. With ``overwrite`` a folder that holds a run (its
     manifest, or, from before there were manifests, its summary.json and timeseries.csv)
-    loses that run's files: those its manifest lists and those of the names a run writes;
-    the others stay. A folder of other files is never taken."""
+    loses that run's files, those of the names a run writes (RUN_FILES), whatever its
+    manifest lists; the others stay. A folder of other files is never taken, nor one whose
+    manifest.json is not a taichi_flap manifest."""
     out = Path(outdir)
     if resume and not out.is_dir():
         raise OutputError(f"{out}: no such run folder to resume")
@@ -174,6 +177,11 @@ def claim(outdir, name: str, overwrite: bool = False, resume: bool = False) -> F
         _fail(out, "write to the output folder", exc)
     present = _files(out)
     manifest = read_manifest(out)
+    if manifest is None and MANIFEST in present:
+        # a manifest that is not ours (torn, edited, another program's) says nothing about
+        # whose the folder is: refused, not guessed at
+        raise OutputError(f"{out}: its {MANIFEST} is not a taichi_flap manifest (corrupt or "
+                          "another program's): remove it, or choose a new or empty folder")
     listed = set(manifest["files"]) if manifest is not None else set()
     if resume:
         if manifest is None or CHECKPOINT not in present:
@@ -194,7 +202,9 @@ def claim(outdir, name: str, overwrite: bool = False, resume: bool = False) -> F
                      else "an unfinished run" if manifest is not None else "a run")
             raise OutputError(f"{out} holds {state}: add --overwrite to replace it{how}, or "
                               "keep it and write elsewhere with -o DIR")
-        gone = sorted(f for f in present if (f in listed or _ours(f)) and f != MANIFEST)
+        # only the names a run writes, whatever the manifest lists: an edited manifest
+        # cannot get a user's file removed
+        gone = sorted(f for f in present if _ours(f) and f != MANIFEST)
         try:
             for rel in gone + ([MANIFEST] if MANIFEST in present else []):   # manifest last
                 (out / rel).unlink()
@@ -222,6 +232,7 @@ class Stream:
                  resolved: dict, extra: dict):
         self.folder, self.name, self.columns, self.extra = folder, name, tuple(columns), extra
         self.rows = 0                  # rows in timeseries.csv
+        self.summary = None            # summary.json as last written
         self.scene_text, self.resolved = scene_text, resolved
 
     @property
@@ -247,17 +258,43 @@ class Stream:
     def flush(self, table: np.ndarray, rows: int, summary: dict, complete: bool = False,
               interrupted: bool = False) -> None:
         """Append rows self.rows..rows of ``table`` to the time series, then rewrite
-        summary.json (``complete``, ``interrupted``) and the manifest."""
-        if rows > self.rows:
-            text = _rows(table[self.rows:rows])
-            with open(self.path / TIMESERIES, "a", encoding="utf-8") as fh:
-                fh.write(text)
-                fh.flush()
-                os.fsync(fh.fileno())
-            self.rows = rows
-        s = dict(summary, **self.extra, complete=complete, interrupted=interrupted)
-        atomic_write(self.path / SUMMARY, json_text(s))
+        summary.json (``complete``, ``interrupted``) and the manifest.
+
+        All or nothing: a write that fails (a full disk) takes the time series back to its
+        length before, so that the rows on disk are whole and summary.json's ``steps``
+        (the last one written) still counts them; the OSError is then raised."""
+        path = self.path / TIMESERIES
+        size = path.stat().st_size if rows > self.rows else None
+        try:
+            if rows > self.rows:
+                data = _rows(table[self.rows:rows]).encode("utf-8")
+                fd = os.open(path, os.O_WRONLY | os.O_APPEND)
+                try:
+                    view = memoryview(data)
+                    while view:                       # os.write may write a part
+                        view = view[os.write(fd, view):]
+                    os.fsync(fd)
+                finally:
+                    os.close(fd)
+            s = dict(summary, **self.extra, steps=rows, complete=complete,
+                     interrupted=interrupted)
+            atomic_write(self.path / SUMMARY, json_text(s))
+        except OSError:
+            if size is not None:
+                _truncate(path, size)
+            raise
+        self.rows = rows
+        self.summary = s
         self.folder.write_manifest(complete, self.name)
+
+    def mark_interrupted(self) -> None:
+        """summary.json of a run stopped at once, between two flushes (a second signal, a
+        KeyboardInterrupt in start-up): the last summary written, ``interrupted`` and not
+        complete, its ``steps`` the rows on disk."""
+        s = dict(self.summary or {"name": self.name}, **self.extra, steps=self.rows,
+                 complete=False, interrupted=True)
+        atomic_write(self.path / SUMMARY, json_text(s))
+        self.folder.write_manifest(False, self.name)
 
     def checkpoint(self, state: dict) -> None:
         """state (a flat dict of arrays and numbers) as checkpoint.npz, atomically."""
@@ -268,6 +305,23 @@ class Stream:
             (self.path / CHECKPOINT).unlink()
         except FileNotFoundError:
             pass
+
+
+def _truncate(path: Path, size: int) -> None:
+    """The file back to ``size`` bytes (a torn append undone); best effort on a disk that
+    refuses even that."""
+    try:
+        os.truncate(path, size)
+    except OSError:
+        pass
+
+
+def interrupted_before_start(folder: Folder, name: str) -> None:
+    """summary.json of a run stopped before its results were started (in Taichi's start-up):
+    no steps, interrupted."""
+    atomic_write(folder.path / SUMMARY, json_text({"name": name, "steps": 0,
+                                                    "complete": False, "interrupted": True}))
+    folder.write_manifest(False, name)
 
 
 def _rows(table) -> str:

@@ -29,7 +29,11 @@ def load(path, overrides: dict | None = None):
 
 def merge(base: dict, overrides: dict) -> dict:
     """``base`` with ``overrides`` merged in: nested mappings merge key by key, anything else
-    replaces. Neither argument is modified."""
+    replaces. Neither argument is modified. SceneError when ``overrides`` is not a mapping
+    (the API and the command line take the same ones: a list of pairs is not one)."""
+    if not isinstance(overrides, dict):
+        raise SceneError("<overrides>", "", "expected a mapping of scene keys such as "
+                         "{'time': {'dt': 0.01}}, got " + type(overrides).__name__)
     out = dict(base)
     for k, v in overrides.items():
         out[k] = (merge(base[k], v) if isinstance(v, dict) and isinstance(base.get(k), dict)

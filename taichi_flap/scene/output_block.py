@@ -6,6 +6,10 @@ from __future__ import annotations
 from ..files.output_options import PLANES, FieldSpec, OutputOptions, VideoSpec
 from .reader import MAX_SNAPSHOTS, Reader, short
 
+# fields drawn at most: each computes the lattice's velocity on the whole grid (up to
+# viz/field.MAX_POINTS points) and draws a figure, seconds to minutes apiece
+MAX_FIELD_TIMES = 100
+
 
 def read_times(r: Reader, d: dict, key: str, t_end: float, dt: float) -> tuple[float, ...]:
     """A list of times (s) within the recording [0, t_end]."""
@@ -73,6 +77,18 @@ def output_block(r: Reader, data: dict, t_end: float, dt: float) -> OutputOption
         spacing = (r.num(f, "output.field.spacing", lo=0.0, lo_open=True, hi=1e3)
                    if "spacing" in f else None)
         ftimes = read_times(r, f, "output.field.times", t_end, dt) if "times" in f else ()
+        # times on the same step are one field (each recomputes the whole grid)
+        first = {}
+        for t in ftimes:
+            first.setdefault(int(round(t / dt)), t)
+        ftimes = tuple(first[n] for n in sorted(first))
+        if len(ftimes) > MAX_FIELD_TIMES:
+            r.fail("output.field.times", f"expected at most {MAX_FIELD_TIMES} distinct times "
+                                         f"(each draws the whole field), got {len(ftimes)}")
+        if not ftimes and len({int(round(t / dt)) for t in times}) > MAX_FIELD_TIMES:
+            r.fail("output.field", f"expected at most {MAX_FIELD_TIMES} fields: without times "
+                                   "the field is drawn at every snapshot; give output.field."
+                                   "times")
         if not ftimes and not times:
             r.fail("output.field", "expected times (a list of s), or output.snapshots to draw "
                                    "the field at")

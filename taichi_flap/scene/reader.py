@@ -11,6 +11,8 @@ import math
 import re
 from typing import Any
 
+import numpy as np
+
 from ..core.errors import SceneError
 from . import scene_file
 
@@ -49,6 +51,8 @@ class Reader:
                 self.fail(key, f"missing (expected {'an integer' if integer else 'a number'})")
             return default
         v = d[name]
+        if isinstance(v, np.generic):
+            v = v.item()        # a NumPy scalar from the API: its Python value, ints as ints
         kind = "an integer" if integer else "a number"
         if isinstance(v, str):
             # scene_file reads unquoted 1e-3 as a float (YAML 1.2), so text here was quoted
@@ -73,7 +77,10 @@ class Reader:
         name = key.rsplit(".", 1)[-1]
         v = d.get(name, default)
         if not isinstance(v, bool):
-            self.fail(key, f"expected true or false, got {short(v)}")
+            hint = (" (scene files are YAML 1.2: yes, no, on and off are text)"
+                    if isinstance(v, str) and v.lower() in ("yes", "no", "on", "off", "y", "n")
+                    else "")
+            self.fail(key, f"expected true or false, got {short(v)}{hint}")
         return v
 
     def choice(self, d: dict, key: str, options, default=None) -> str:

@@ -17,9 +17,11 @@ one short line naming the file, the dotted key where there is one, and what was 
   so deep nesting is rejected without recursion;
 - only the standard tags (``!!str``, ``!!int``, ``!!float``, ``!!bool``, ``!!null``,
   ``!!seq``, ``!!map``) are allowed; timestamps, merge keys (``<<``) and ``=`` are plain text;
-- as in YAML 1.2, a plain (unquoted) ``1e-3``, ``1E5``, ``1.0e5`` or ``-.5`` is a float
-  (YAML 1.1, which PyYAML implements, reads these as strings). Integers stay ints and quoted
-  scalars stay strings.
+- numbers and booleans are read as in YAML 1.2: a plain (unquoted) ``1e-3``, ``1E5``,
+  ``1.0e5`` or ``-.5`` is a float (YAML 1.1, which PyYAML implements, reads these as
+  strings), and only ``true`` and ``false`` (also ``True``, ``TRUE``, ``False``, ``FALSE``)
+  are booleans: ``yes``, ``no``, ``on`` and ``off`` are text, which a key that wants a
+  boolean refuses. Integers stay ints and quoted scalars stay strings.
 """
 from __future__ import annotations
 
@@ -49,6 +51,9 @@ _ANCHORS = "YAML anchors and aliases (& and *) are not allowed in scene files"
 # sign (1e-3, 1E5, 1.0e5), or a sign before a leading dot. Pure integers never match.
 _FLOAT_12 = re.compile(r"""^[-+]?(?:(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?
                                   |[0-9]+[eE][-+]?[0-9]+)$""", re.X)
+# YAML 1.2's booleans (the core schema): yes, no, on and off are text, as in YAML 1.2, not
+# booleans as in YAML 1.1, so that one version reads the whole file
+_BOOL_12 = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
 _BOMS = ((b"\x00\x00\xfe\xff", "UTF-32"), (b"\xff\xfe\x00\x00", "UTF-32"),
          (b"\xfe\xff", "UTF-16"), (b"\xff\xfe", "UTF-16"))
 
@@ -323,11 +328,14 @@ class _Build:
 
 
 def _resolvers() -> dict:
-    """SafeLoader's implicit resolvers without timestamps, merge keys and '=', plus the
-    YAML 1.2 floats (checked after YAML 1.1's own int and float patterns)."""
-    drop = {_TAG + "timestamp", _TAG + "merge", _TAG + "value"}
+    """SafeLoader's implicit resolvers without timestamps, merge keys and '=', with YAML
+    1.2's booleans instead of YAML 1.1's, plus the YAML 1.2 floats (checked after YAML
+    1.1's own int and float patterns)."""
+    drop = {_TAG + "timestamp", _TAG + "merge", _TAG + "value", _TAG + "bool"}
     table = {c: [(t, rx) for t, rx in rs if t not in drop]
              for c, rs in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+    for c in "tTfF":
+        table.setdefault(c, []).insert(0, (_TAG + "bool", _BOOL_12))
     for c in "-+0123456789.":
         table.setdefault(c, []).append((_TAG + "float", _FLOAT_12))
     return {c: rs for c, rs in table.items() if rs}

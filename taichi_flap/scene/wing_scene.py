@@ -13,6 +13,9 @@ from .output_block import output_block
 from .reader import MAX_PANELS, MAX_STEPS, MAX_WAKE_VERTICES, Reader, scene_name
 from .vortex_block import vortex_model
 
+# an outline's polyline points at most (wing.outline interpolates it at the stations)
+MAX_OUTLINE_POINTS = 1000
+
 
 _MOTION_KEYS = {
     "steady": {"alpha_deg"},
@@ -48,6 +51,10 @@ def parse_wing(data: dict, r: Reader) -> WingScene:
         for key in ("leading_edge", "trailing_edge"):
             if key not in pl:
                 r.fail(f"wing.planform.{key}", "missing (expected a list of [y, x] points in m)")
+            if isinstance(pl[key], list) and len(pl[key]) > MAX_OUTLINE_POINTS:
+                r.fail(f"wing.planform.{key}", f"expected at most {MAX_OUTLINE_POINTS} points "
+                                               f"(the mesh samples the outline at its "
+                                               f"stations), got {len(pl[key])}")
         try:
             planform = wing.outline(pl["leading_edge"], pl["trailing_edge"])
         except (ValueError, TypeError) as exc:

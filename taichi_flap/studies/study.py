@@ -16,7 +16,7 @@ import numpy as np
 
 from ..core.output import atomic_write, json_text
 from . import converge, runner
-from .study_plan import Plan, metric_value
+from .study_plan import Plan, StudyError, metric_value
 
 
 def _metric_table(p: Plan, outcomes) -> tuple[list, np.ndarray, list]:
@@ -149,6 +149,40 @@ def _result_line(m: str, a: dict) -> str:
     return text
 
 
+def summary_paths(summary: dict) -> list:
+    """Every dotted path to a number in a summary (list items by their index)."""
+    out = []
+
+    def walk(node, prefix):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                walk(v, f"{prefix}{k}.")
+        elif isinstance(node, list):
+            for i, v in enumerate(node):
+                walk(v, f"{prefix}{i}.")
+        elif isinstance(node, (int, float)) and not isinstance(node, bool):
+            out.append(prefix[:-1])
+    walk(summary, "")
+    return out
+
+
+def check_asked_metrics(metrics, summary: dict, level: int) -> None:
+    """StudyError for an asked-for metric that the first finished level's summary.json does
+    not hold as a number (a typo): the study stops there, its finished levels kept, rather
+    than running every level for nothing."""
+    import difflib
+
+    for m in metrics:
+        try:
+            metric_value(summary, m)
+        except (KeyError, TypeError) as exc:
+            why = "not a number" if isinstance(exc, TypeError) else "not in"
+            near = difflib.get_close_matches(m, summary_paths(summary), n=3, cutoff=0.5)
+            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            raise StudyError(f"--metric {m[:60]!r}: {why} the summary.json of level "
+                             f"{level:02d} (the first to finish){hint}") from None
+
+
 def execute(p: Plan, workers: int | None = None, quiet: bool = False, executor=None,
             err=None) -> int:
     """Run a planned study and write its files. Returns the exit status: 0, or 1 when a level
@@ -160,8 +194,13 @@ def execute(p: Plan, workers: int | None = None, quiet: bool = False, executor=N
     for n in p.notes:
         say(f"note: {n}")
 
+    checked = []
+
     def on_done(oc, done, total):
         say(_progress_line(p, p.metrics, oc, done, total))
+        if not checked and not p.default_metrics and oc.summary is not None and not oc.error:
+            checked.append(oc.level.index)
+            check_asked_metrics(p.metrics, oc.summary, oc.level.index)
 
     schedule = {}
     outcomes = runner.run_levels(p.levels, workers=workers, executor=executor, on_done=on_done,
