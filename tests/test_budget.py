@@ -192,3 +192,27 @@ def test_the_estimate_grows_with_what_multiplies_the_work():
     assert b.arrays["time series"] == pytest.approx(2 * a.arrays["time series"], rel=0.06)
     assert b.arrays["wake"] > 1.9 * a.arrays["wake"]
     assert b.biot_savart > 3.5 * a.biot_savart         # steps x wake: quadratic in time
+
+
+def test_the_phase_allowance_covers_a_tethered_phase():
+    """A tethered run with rigid wings caches every phase's body and wing geometry
+    (butterfly/coupled.Coupled._phase): what one phase holds is within the estimate's
+    allowance for it."""
+    from conftest import ROOT
+    from taichi_flap.butterfly import multibody as mb
+    from taichi_flap.butterfly.coupled import Coupled
+
+    sc = api.load(str(ROOT / "scenes" / "tethered.yaml"),
+                  {"time": {"steps_per_period": 40}, "wake": {"shed_per_period": 20}})
+    cp = Coupled(sc)
+    q, qd = np.zeros(mb.NQ), np.zeros(mb.NQ)
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        for p in range(40):
+            cp._phase(p * sc.dt, q, qd)
+        per_phase = (tracemalloc.get_traced_memory()[0] - before) / 40
+    finally:
+        tracemalloc.stop()
+    allowance = budget.PHASE_BYTES + 8 * 6 * (sc.nc + 1) * (sc.ns + 1)
+    assert len(cp.phases) == 40 and per_phase <= allowance

@@ -289,7 +289,7 @@ def test_a_metric_typo_stops_the_study_at_its_first_level_with_exit_2(tmp_path, 
             "--metric", "steady.CL_alpha", "-o", str(out), "--quiet"]
     assert cli.main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "--metric 'steady.CL_alpha': not in the summary.json" in err[0]
+    assert len(err) == 1 and "metric 'steady.CL_alpha': not in the summary.json" in err[0]
     assert "steady.CL_alpha_per_rad" in err[0]                  # the nearest key
     assert len(list(out.glob("level_*/summary.json"))) == 1
     assert not (out / "convergence.json").exists()

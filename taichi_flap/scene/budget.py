@@ -32,8 +32,8 @@ SMALL_SOLVE = 64                    # engine/bindings.SMALL_SOLVE
 FIELD_MAX_POINTS = 2_000_000        # viz/field.MAX_POINTS
 # a tethered run's cache of one phase (butterfly/coupled.Coupled._phase): the poses, M,
 # h and the prescribed state as small arrays and their Python objects, beside the wing's
-# two vertex grids
-PHASE_BYTES = 6_000
+# two vertex grids (measured: 7.4 kB a phase in all with 10 x 4 panels)
+PHASE_BYTES = 8_000
 
 
 @dataclass(frozen=True)

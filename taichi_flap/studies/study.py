@@ -176,10 +176,10 @@ def check_asked_metrics(metrics, summary: dict, level: int) -> None:
         try:
             metric_value(summary, m)
         except (KeyError, TypeError) as exc:
-            why = "not a number" if isinstance(exc, TypeError) else "not in"
+            why = "not a number in" if isinstance(exc, TypeError) else "not in"
             near = difflib.get_close_matches(m, summary_paths(summary), n=3, cutoff=0.5)
             hint = f"; did you mean {', '.join(near)}?" if near else ""
-            raise StudyError(f"--metric {m[:60]!r}: {why} the summary.json of level "
+            raise StudyError(f"metric {m[:60]!r}: {why} the summary.json of level "
                              f"{level:02d} (the first to finish){hint}") from None
 
 
