@@ -216,3 +216,17 @@ def test_the_phase_allowance_covers_a_tethered_phase():
         tracemalloc.stop()
     allowance = budget.PHASE_BYTES + 8 * 6 * (sc.nc + 1) * (sc.ns + 1)
     assert len(cp.phases) == 40 and per_phase <= allowance
+
+
+def test_the_restated_sizes_are_the_solvers_own():
+    """budget.py restates a few of the solvers' sizes so that the loader never imports
+    Taichi: each is the solver's."""
+    from taichi_flap.kernels import biot_savart, lattice
+    from taichi_flap.viz import field
+
+    assert budget.TREE_MIN_SEGMENTS == bindings.TREE_MIN_SEGMENTS
+    assert budget.SMALL_SOLVE == bindings.SMALL_SOLVE
+    assert budget.SCRATCH_COLUMNS == biot_savart.SCRATCH_SHAPE[1]
+    assert budget.FIELD_MAX_POINTS == field.MAX_POINTS
+    for n, ns in ((1, 1), (5, 10), (41, 13)):
+        assert budget.segments(n, ns) == lattice.segment_count(n, ns)
