@@ -20,10 +20,14 @@ offline cache), theirs of 3 steps (to fill Numba's on-disk cache), so neither pa
 compiling in a measured run.
 
 The loads compared are the mean CL and CD over the last period, the plain mean of its 40
-steps in both programs (summary.json's last_period_mean here; each step's
-forceCoefficients_W there, lift and drag being -z and -x of its wind axes).
-PteraSoftware's own finalMeanForceCoefficients_W is a trapezoidal mean over 39 intervals
-(39/40 of a period), which is not used. How the case maps onto PteraSoftware:
+steps in both programs (summary.json's last_period_mean here; there each step's forces_W,
+lift and drag being -z and -x of its wind axes, over q times the fixed area span x chord).
+PteraSoftware's own coefficients are not used: its movement rebuilds the airplane at every
+step without the s_ref given, so each step's s_ref is the flapped wing's projected area,
+8 cos^2 beta m^2 (6 m^2 at 30 deg), and its forceCoefficients_W are the forces over that:
+a mean CL 16 % above the forces' over 8 m^2 in this case (found and measured in issue 29:
+0.6578 against 0.5838). Its finalMeanForceCoefficients_W is also a trapezoidal mean over
+39 intervals (39/40 of a period). How the case maps onto PteraSoftware:
 
 - the wing is one Wing without symmetry from the left tip (its root section, Ler at
   y = -4 m) through the centre section to the right tip, so that both halves share the
@@ -121,7 +125,11 @@ solver = ps.unsteady_ring_vortex_lattice_method.UnsteadyRingVortexLatticeMethodS
 t0 = time.perf_counter()
 solver.run(prescribed_wake=False, calculate_streamlines=False, show_progress=False)
 solve_s = time.perf_counter() - t0
-coef = np.array([sp.airplanes[0].forceCoefficients_W for sp in problem.steady_problems])
+# the forces over q times the fixed area span * c: PteraSoftware 5.1's own coefficients
+# divide by each step's s_ref, which its movement rebuilds as the flapped wing's projected
+# area (8 cos^2 beta m^2 here), not the s_ref given (module docstring)
+forces = np.array([sp.airplanes[0].forces_W for sp in problem.steady_problems])
+coef = forces / (0.5 * p["density"] * p["speed"] ** 2 * span * c)
 last = coef[-p["steps_per_period"]:]
 print(json.dumps({"CL": float(-last[:, 2].mean()), "CD": float(-last[:, 0].mean()),
                   "steps": len(coef), "solve_s": solve_s,
@@ -227,13 +235,14 @@ def compare(ptera_python: str, repeat: int = 3) -> str:
         f"the whole span ({2 * CASE['chordwise'] * CASE['spanwise']} panels: it cannot flap a "
         f"wing whose mirror plane is its root), this project one half and its image, part "
         f"of the difference. The mean CL over the "
-        f"last period is {cl_ours:.4f} here and {cl_theirs:.4f} in PteraSoftware, a "
-        f"difference of {rel:+.1%}: {verdict}; the mean CD {cd_ours:.4f} and "
-        f"{cd_theirs:.4f}. PteraSoftware takes the panels' velocities as backward "
-        f"differences of their positions (half a step late, and none at the first step) "
-        f"where this project uses the exact ones, and its wake cores and load formula are "
-        f"its own: differences of method, which this comparison does not separate "
-        f"(tools/ptera_case.py).")
+        f"last period is {cl_ours:.4f} here and {cl_theirs:.4f} in PteraSoftware (its "
+        f"forces over the fixed area: its own coefficients divide by the flapped wing's "
+        f"projected area), a difference of {rel:+.1%}: {verdict}; the mean CD "
+        f"{cd_ours:.4f} and {cd_theirs:.4f}. What is left is of the size of the vortex "
+        f"cores' choices: PteraSoftware's are 0.03 chords on the wing and the wake, growing "
+        f"with age, this project's 1e-4 and 0.01 chords, fixed; with both at 0.03 chords "
+        f"this project's mean CL was 0.5830 against PteraSoftware's 0.5838 (issue 29's "
+        f"measurement; tools/ptera_case.py).")
 
 
 def main(argv=None) -> int:
