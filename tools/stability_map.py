@@ -187,10 +187,11 @@ def main(argv=None) -> int:
     # while each warm-up ran)
     concurrent = max(1, ex.workers or 1) if not isinstance(ex.inner, runner.InProcess) else 1
     with cf.ThreadPoolExecutor(max_workers=concurrent) as threads:
-        blocks = threads.map(lambda fz: stability.multipliers_of(point(sc0, table, *fz), ex),
-                             grid)
-        for (f, z), block in zip(grid, blocks):
-            sc = point(sc0, table, f, z)
+        def one(fz):
+            sc = point(sc0, table, *fz)
+            return sc, stability.multipliers_of(sc, ex)
+
+        for (f, z), (sc, block) in zip(grid, threads.map(one, grid)):
             info = sc.torsion.summary()
             row = {"K": sc.torsion.stiffness, "K_factor": f, "zeta": z,
                    "fn_air_hz": info["natural_frequency_in_air_hz"],

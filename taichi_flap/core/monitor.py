@@ -26,8 +26,8 @@ def checkpoint_interval(value) -> float | None:
     negative or non-finite number). The one check of both the API and --checkpoint-every."""
     if value is None:
         return None
-    if hasattr(value, "item") and not isinstance(value, (list, tuple)):
-        value = value.item()            # a NumPy scalar
+    if hasattr(value, "item"):
+        value = value.item()            # a NumPy scalar (an array of one too)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"checkpoint_every: expected seconds >= 0, got {value!r:.40}")
     if not (math.isfinite(value) and value >= 0):
